@@ -1,0 +1,90 @@
+// Operating modes and loop states, with their stable text names.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace stiction::control {
+
+/// What the operator selects. Names are the paper's schemes.
+enum class Mode : std::uint8_t {
+  kManual,           ///< "manual": OP set by the operator, PI tracks it
+  kPi,               ///< "pi": PI alone
+  kPiKnocker,        ///< "pi+knocker": PI + Knocker pulses, always on
+  kPiCr,             ///< "pi+cr": PI + constant reinforcement, always on
+  kProposedKnocker,  ///< "proposed+knocker": supervised Knocker (the paper's method)
+  kProposedCr,       ///< "proposed+cr": supervised constant reinforcement
+};
+
+/// What the loop is doing this scan.
+enum class LoopState : std::uint8_t {
+  kManual,        ///< "MANUAL"
+  kPi,            ///< "PI": automatic, no compensation
+  kCompensating,  ///< "COMPENSATING": PI + pulses
+  kHold,          ///< "HOLD": PI frozen, pulses off (proposed modes)
+  kFailsafe,      ///< "FAILSAFE": invalid PV, OP at the fail-safe action
+};
+
+/// Quality of a PV sample, from the I/O layer.
+enum class PvQuality : std::uint8_t {
+  kGood,       ///< use it
+  kUncertain,  ///< a fault is being confirmed: hold OP, do not integrate
+  kBad,        ///< fault: FAILSAFE
+};
+
+inline constexpr Mode kAllModes[] = {Mode::kManual,          Mode::kPi,
+                                     Mode::kPiKnocker,       Mode::kPiCr,
+                                     Mode::kProposedKnocker, Mode::kProposedCr};
+
+[[nodiscard]] constexpr std::string_view to_string(Mode m) noexcept {
+  switch (m) {
+    case Mode::kManual:
+      return "manual";
+    case Mode::kPi:
+      return "pi";
+    case Mode::kPiKnocker:
+      return "pi+knocker";
+    case Mode::kPiCr:
+      return "pi+cr";
+    case Mode::kProposedKnocker:
+      return "proposed+knocker";
+    case Mode::kProposedCr:
+      return "proposed+cr";
+  }
+  return "?";
+}
+
+[[nodiscard]] constexpr std::string_view to_string(LoopState s) noexcept {
+  switch (s) {
+    case LoopState::kManual:
+      return "MANUAL";
+    case LoopState::kPi:
+      return "PI";
+    case LoopState::kCompensating:
+      return "COMPENSATING";
+    case LoopState::kHold:
+      return "HOLD";
+    case LoopState::kFailsafe:
+      return "FAILSAFE";
+  }
+  return "?";
+}
+
+[[nodiscard]] constexpr std::optional<Mode> parse_mode(std::string_view name) noexcept {
+  for (Mode m : kAllModes)
+    if (to_string(m) == name) return m;
+  return std::nullopt;
+}
+
+[[nodiscard]] constexpr bool uses_knocker(Mode m) noexcept {
+  return m == Mode::kPiKnocker || m == Mode::kProposedKnocker;
+}
+[[nodiscard]] constexpr bool uses_cr(Mode m) noexcept {
+  return m == Mode::kPiCr || m == Mode::kProposedCr;
+}
+[[nodiscard]] constexpr bool is_supervised(Mode m) noexcept {
+  return m == Mode::kProposedKnocker || m == Mode::kProposedCr;
+}
+
+}  // namespace stiction::control

@@ -1,0 +1,77 @@
+#include "control/oscillation_detector.hpp"
+
+#include <cmath>
+
+namespace stiction::control {
+
+ParamIssue OscillationDetectorParams::validate(double ts) const noexcept {
+  if (!(hysteresis >= 0.0 && hysteresis <= 50.0))
+    return {"hysteresis", "hysteresis must be in [0, 50] %"};
+  if (cycles < 2 || cycles > kMaxCycles) return {"cycles", "cycles must be in [2, 16]"};
+  if (!(max_cv > 0.0 && max_cv <= 1.0)) return {"max_cv", "max_cv must be in (0, 1]"};
+  if (!(min_period > 2.0 * ts)) return {"min_period", "min_period must exceed two scan periods"};
+  if (!(max_period > min_period && max_period <= 1e5))
+    return {"max_period", "max_period must exceed min_period (and be at most 1e5 s)"};
+  return {};
+}
+
+OscillationDetector::OscillationDetector(const OscillationDetectorParams& params,
+                                         double ts) noexcept
+    : p_(params), ts_(ts) {}
+
+void OscillationDetector::reset() noexcept {
+  k_ = 0;
+  e_last_ = 0.0;
+  armed_ = false;
+  t_zero_ = -1.0;
+  count_ = 0;
+  oscillating_ = false;
+  period_ = 0.0;
+  cv_ = 0.0;
+}
+
+void OscillationDetector::step(double e) noexcept {
+  if (!std::isfinite(e)) return;
+  const double t = static_cast<double>(k_) * ts_;
+  if (k_ > 0 && armed_ && e_last_ <= 0.0 && e > 0.0)
+    t_zero_ = t - ts_ * e / (e - e_last_);  // linear interpolation of the zero
+  if (e < -p_.hysteresis) {
+    armed_ = true;
+  } else if (armed_ && e > p_.hysteresis && t_zero_ >= 0.0) {
+    armed_ = false;
+    if (count_ > 0 && t_zero_ - crossings_[static_cast<std::size_t>(count_ - 1)] > p_.max_period)
+      count_ = 0;  // too long a gap: what came before is not this oscillation
+    if (count_ == p_.cycles + 1) {
+      for (int i = 1; i < count_; ++i)
+        crossings_[static_cast<std::size_t>(i - 1)] = crossings_[static_cast<std::size_t>(i)];
+      --count_;
+    }
+    crossings_[static_cast<std::size_t>(count_++)] = t_zero_;
+    t_zero_ = -1.0;
+    evaluate();
+  }
+  e_last_ = e;
+  ++k_;
+}
+
+void OscillationDetector::evaluate() noexcept {
+  const int n = count_ - 1;  // periods available
+  if (n < 1) return;
+  double sum = 0.0;
+  double sum2 = 0.0;
+  bool in_range = true;
+  for (int i = 0; i < n; ++i) {
+    const double T =
+        crossings_[static_cast<std::size_t>(i + 1)] - crossings_[static_cast<std::size_t>(i)];
+    in_range = in_range && T >= p_.min_period && T <= p_.max_period;
+    sum += T;
+    sum2 += T * T;
+  }
+  const double mean = sum / n;
+  const double var = n > 1 ? std::fmax(0.0, (sum2 - n * mean * mean) / (n - 1)) : 0.0;
+  cv_ = mean > 0.0 ? std::sqrt(var) / mean : 0.0;
+  period_ = mean;
+  oscillating_ = n >= p_.cycles && in_range && cv_ <= p_.max_cv;
+}
+
+}  // namespace stiction::control

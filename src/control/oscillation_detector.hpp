@@ -1,0 +1,60 @@
+// On-line detection of the PI limit cycle and measurement of its period.
+#pragma once
+
+#include "control/param_issue.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace stiction::control {
+
+struct OscillationDetectorParams {
+  static constexpr int kMaxCycles = 16;
+
+  double hysteresis = 0.3;  ///< band around zero an upward crossing must clear, %; [0, 50]
+  int cycles = 4;           ///< periods averaged; [2, kMaxCycles]
+  double max_cv = 0.25;     ///< largest std/mean of those periods still called regular; (0, 1]
+  double min_period = 0.5;  ///< shortest period accepted, s; > 2 Ts
+  double max_period = 300;  ///< longest period accepted, s; > min_period
+
+  [[nodiscard]] ParamIssue validate(double ts) const noexcept;
+};
+
+/// The error of a PI loop has zero mean in a limit cycle (integral action), so
+/// the detector times upward crossings of e through zero. A crossing counts only
+/// once e has gone below -hysteresis and then above +hysteresis, so measurement
+/// noise does not add crossings; its time is interpolated linearly between the
+/// two samples that straddle zero. The period is the mean spacing of the last
+/// `cycles` crossings, and the loop is called oscillating when that many periods
+/// are within [min_period, max_period] and their coefficient of variation is at
+/// most max_cv. A gap longer than max_period starts over.
+class OscillationDetector {
+ public:
+  /// Precondition: !params.validate(ts).
+  OscillationDetector(const OscillationDetectorParams& params, double ts) noexcept;
+
+  void reset() noexcept;
+  void step(double e) noexcept;
+
+  [[nodiscard]] bool oscillating() const noexcept { return oscillating_; }
+  [[nodiscard]] double period() const noexcept { return period_; }  ///< s, 0 if none yet
+  [[nodiscard]] double frequency_hz() const noexcept { return period_ > 0 ? 1.0 / period_ : 0; }
+  [[nodiscard]] double period_cv() const noexcept { return cv_; }
+
+ private:
+  void evaluate() noexcept;
+
+  OscillationDetectorParams p_;
+  double ts_;
+  std::int64_t k_ = 0;  // scans since reset
+  double e_last_ = 0.0;
+  bool armed_ = false;    // went below -hysteresis since the last crossing
+  double t_zero_ = -1.0;  // latest upward zero crossing while armed, s
+  std::array<double, OscillationDetectorParams::kMaxCycles + 1> crossings_{};
+  int count_ = 0;  // valid entries in crossings_ (oldest first)
+  bool oscillating_ = false;
+  double period_ = 0.0;
+  double cv_ = 0.0;
+};
+
+}  // namespace stiction::control

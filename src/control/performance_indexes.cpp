@@ -1,0 +1,61 @@
+#include "control/performance_indexes.hpp"
+
+#include <cmath>
+
+#include "control/numeric.hpp"
+
+namespace stiction::control {
+
+PerformanceIndexes::PerformanceIndexes(const ReversalCounterParams& vr, double ts) noexcept
+    : ts_(ts), reversals_(vr, ts) {}
+
+void PerformanceIndexes::reset() noexcept {
+  scans_ = error_scans_ = pulses_ = hold_scans_ = failsafe_scans_ = 0;
+  sum_abs_e_ = sum_e2_ = stem_travel_ = op_travel_ = 0;
+  last_position_ = last_op_ = NAN;
+  last_pulse_ = 0;
+  reversals_.reset(NAN);
+}
+
+void PerformanceIndexes::step(const IndexSample& s) noexcept {
+  ++scans_;
+  if (s.hold) ++hold_scans_;
+  if (s.failsafe) ++failsafe_scans_;
+  if (!s.failsafe && std::isfinite(s.e)) {
+    ++error_scans_;
+    sum_abs_e_ += std::fabs(s.e);
+    sum_e2_ += s.e * s.e;
+  }
+  const bool pos_ok = std::isfinite(s.position);
+  const bool op_ok = std::isfinite(s.op);
+  if (pos_ok) reversals_.step(s.position);
+  // NaN in last_* (nothing seen yet) makes the difference non-finite: skipped.
+  const double dx = std::fabs(s.position - last_position_);
+  const double du = std::fabs(s.op - last_op_);
+  if (std::isfinite(dx)) stem_travel_ += dx;
+  if (std::isfinite(du)) op_travel_ += du;
+  const double ps = sign(s.pulse);
+  if (ps != 0.0 && ps != sign(last_pulse_)) ++pulses_;
+  if (std::isfinite(s.pulse)) last_pulse_ = s.pulse;
+  if (pos_ok) last_position_ = s.position;
+  if (op_ok) last_op_ = s.op;
+}
+
+IndexSnapshot PerformanceIndexes::snapshot() const noexcept {
+  IndexSnapshot r;
+  r.duration = static_cast<double>(scans_) * ts_;
+  const double t_err = static_cast<double>(error_scans_) * ts_;
+  if (t_err > 0) {
+    r.iae = sum_abs_e_ * ts_ / t_err;
+    r.ise = sum_e2_ * ts_ / t_err;
+  }
+  r.vr = reversals_.reversals();
+  r.stem_travel = stem_travel_;
+  r.op_travel = op_travel_;
+  r.pulses = pulses_;
+  r.hold_time = static_cast<double>(hold_scans_) * ts_;
+  r.failsafe_time = static_cast<double>(failsafe_scans_) * ts_;
+  return r;
+}
+
+}  // namespace stiction::control

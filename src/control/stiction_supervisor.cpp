@@ -1,0 +1,92 @@
+#include "control/stiction_supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "control/numeric.hpp"
+
+namespace stiction::control {
+
+ParamIssue SupervisorParams::validate(double ts) const noexcept {
+  const long np = whole_scans(tp, ts);
+  if (np < 0) return {"tp", "tp must be a whole multiple of the scan period"};
+  if (np < 2 || np > kMaxWindow) return {"tp", "tp must span 2 to 4096 scans"};
+  if (!(delta1 > 0.0 && delta1 <= 1000.0)) return {"delta1", "delta1 must be in (0, 1000] %/s"};
+  if (!(delta2_margin >= 0.1 && delta2_margin <= 10.0))
+    return {"delta2_margin", "delta2_margin must be in [0.1, 10]"};
+  if (!(delta2_min >= 0.0 && delta2_min <= 100.0))
+    return {"delta2_min", "delta2_min must be in [0, 100] %"};
+  if (n_r < 1 || n_r > 1000) return {"n_r", "n_r must be in [1, 1000] scans"};
+  if (const ParamIssue f = ButterworthParams{filter_hz}.validate(ts)) return {"filter_hz", f.what};
+  return {};
+}
+
+StictionSupervisor::StictionSupervisor(const SupervisorParams& params, double ts) noexcept
+    : p_(params),
+      ts_(ts),
+      np_(static_cast<int>(whole_scans(params.tp, ts))),
+      filter_(ButterworthParams{params.filter_hz}, ts) {}
+
+void StictionSupervisor::reset(double e) noexcept {
+  if (!std::isfinite(e)) e = 0.0;
+  filter_.reset(e);
+  ef_last_ = e;
+  d_ = 0.0;
+  state_ = SupervisorState::kCompensating;
+  calm_ = 0;
+  high_ = 0;
+  head_ = 0;
+}
+
+void StictionSupervisor::retune(const SupervisorParams& params) noexcept {
+  const int np = static_cast<int>(whole_scans(params.tp, ts_));
+  p_ = params;
+  filter_.redesign(ButterworthParams{params.filter_hz}, ts_);
+  if (np != np_) {
+    np_ = np;
+    calm_ = 0;
+    head_ = 0;
+  }
+}
+
+double StictionSupervisor::window_max() const noexcept {
+  // The last np_ entries end just before head_; calm_ >= np_ guarantees they were written.
+  double m = 0.0;
+  for (int i = 1; i <= np_; ++i) {
+    const int slot = (head_ - i + SupervisorParams::kMaxWindow) % SupervisorParams::kMaxWindow;
+    m = std::max(m, abs_e_[static_cast<std::size_t>(slot)]);
+  }
+  return m;
+}
+
+SupervisorOutput StictionSupervisor::step(double e) noexcept {
+  SupervisorOutput out{state_, false, false};
+  if (!std::isfinite(e)) return out;
+
+  const double ef = filter_.step(e);
+  d_ = (ef - ef_last_) / ts_;
+  ef_last_ = ef;
+
+  if (state_ == SupervisorState::kCompensating) {
+    abs_e_[static_cast<std::size_t>(head_)] = std::fabs(e);
+    head_ = (head_ + 1) % SupervisorParams::kMaxWindow;
+    calm_ = std::fabs(d_) < p_.delta1 ? calm_ + 1 : 0;
+    if (calm_ >= np_) {
+      delta2_ = std::max(p_.delta2_margin * window_max(), p_.delta2_min);
+      state_ = SupervisorState::kHold;
+      high_ = 0;
+      out.entered_hold = true;
+    }
+  } else {
+    high_ = std::fabs(e) >= delta2_ ? high_ + 1 : 0;
+    if (high_ >= p_.n_r) {
+      state_ = SupervisorState::kCompensating;
+      calm_ = 0;
+      out.left_hold = true;
+    }
+  }
+  out.state = state_;
+  return out;
+}
+
+}  // namespace stiction::control
