@@ -1,1 +1,20 @@
-# placeholder
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Allocation counting: replaces the global operator new/delete (and, outside
+# sanitizer builds, malloc & co.) for the test binaries that link it.
+add_library(stiction_alloc_counter STATIC support/allocation_counter.cpp)
+target_include_directories(stiction_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+stiction_warnings(stiction_alloc_counter)
+
+# stiction_test(NAME SOURCES src... LIBS lib... [LABELS l...])
+function(stiction_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} stiction_alloc_counter GTest::gtest_main)
+  stiction_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(control)
+add_subdirectory(sim)

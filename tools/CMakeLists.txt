@@ -1,1 +1,3 @@
-# placeholder
+if(STICTION_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

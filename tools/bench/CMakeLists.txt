@@ -1,0 +1,9 @@
+# Google Benchmark programs: tools to run and report, not tests.
+find_package(benchmark REQUIRED)
+
+function(stiction_benchmark name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  stiction_warnings(${name})
+endfunction()
