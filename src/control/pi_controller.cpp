@@ -1,5 +1,6 @@
 #include "control/pi_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/numeric.hpp"
@@ -20,8 +21,10 @@ PiController::PiController(const PiParams& params, double ts) noexcept : p_(para
 double PiController::step(double e) noexcept {
   if (!std::isfinite(e)) return u_;
   double i = i_ + p_.kc * ts_ / p_.ti * e;
-  const double v = p_.kc * e + i;
-  if ((v > p_.out_max && e > 0.0) || (v < p_.out_min && e < 0.0)) i = i_;
+  // Integrate only up to the value that puts the output on the limit the error
+  // pushes towards; never pull the integrator back because P alone saturates.
+  if (e > 0.0) i = std::min(i, std::max(i_, p_.out_max - p_.kc * e));
+  if (e < 0.0) i = std::max(i, std::min(i_, p_.out_min - p_.kc * e));
   i_ = i;
   e_last_ = e;
   u_ = clamp(p_.kc * e + i_, p_.out_min, p_.out_max);

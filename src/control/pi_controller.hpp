@@ -23,9 +23,10 @@ struct PiParams {
 ///
 /// so a unit error step from rest gives u(k) = Kc (1 + (k+1) Ts/Ti), k = 0, 1, ...
 ///
-/// Anti-windup by conditional integration: while the unclamped output is beyond a
-/// limit and e(k) pushes further into it, I(k) = I(k-1). The output therefore
-/// leaves the limit on the first scan the error reverses.
+/// Anti-windup by integrator clamping: when e(k) pushes the output into a limit,
+/// I(k) grows only as far as puts the output exactly on it (and never shrinks for
+/// it), so I(k) = I(k-1) while saturated and the output leaves the limit on the
+/// first scan the error reverses.
 ///
 /// Tracking (hold, manual, fail-safe): `track(u, e)` sets the output to u and
 /// back-calculates I = u - Kc e, so the first automatic scan after tracking gives
