@@ -17,4 +17,5 @@ function(stiction_test name)
 endfunction()
 
 add_subdirectory(control)
+add_subdirectory(config)
 add_subdirectory(sim)

@@ -1,0 +1,184 @@
+#include "config/control_keys.hpp"
+
+namespace stiction::config {
+
+using control::FailsafeParams;
+using control::LoopParams;
+using B = Block<LoopParams>;
+constexpr Reload kLive = Reload::kLive;
+constexpr Reload kRestart = Reload::kRestart;
+
+namespace {
+
+B pi_block() {
+  return B{"pi",
+           "The PI controller Gc(s) = Kc (1 + 1/(Ti s)), position form with a backward-Euler "
+           "integral, integrator clamping at the output limits, bumpless tracking.",
+           {
+               real<LoopParams>(
+                   "kc", "%/%", open_closed(0, 1000), kLive,
+                   "proportional gain (paper: 1.74 simulation, 1.3 pilot plant)",
+                   [](auto& p) -> auto& { return p.pi.kc; }),
+               real<LoopParams>(
+                   "ti", "s", open_closed(0, 1e5), kLive,
+                   "integral time (paper: 1.14 simulation, 0.62 pilot plant)",
+                   [](auto& p) -> auto& { return p.pi.ti; }),
+               real<LoopParams>(
+                   "out_min", "%", closed(-100, 200), kLive, "lower output limit",
+                   [](auto& p) -> auto& { return p.pi.out_min; }),
+               real<LoopParams>(
+                   "out_max", "%", closed(-100, 200), kLive, "upper output limit",
+                   [](auto& p) -> auto& { return p.pi.out_max; }),
+           }};
+}
+
+B knocker_block() {
+  return B{"knocker",
+           "Haegglund's Knocker (eq. 3): a pulse of width tau every hk seconds, of amplitude a "
+           "in the direction the PI output moved since the previous pulse. hk and tau must be "
+           "whole multiples of the scan period.",
+           {
+               real<LoopParams>(
+                   "hk", "s", open_closed(0, 3600), kLive,
+                   "time between pulse onsets (paper: 0.5 simulation, 0.6 pilot)",
+                   [](auto& p) -> auto& { return p.knocker.hk; }),
+               real<LoopParams>(
+                   "tau", "s", open_closed(0, 3600), kLive,
+                   "pulse width, shorter than hk (paper: 0.2 simulation, 0.3 pilot)",
+                   [](auto& p) -> auto& { return p.knocker.tau; }),
+               real<LoopParams>(
+                   "a", "%", closed(0, 100), kLive,
+                   "pulse amplitude (paper: 0.9 S/2, i.e. 7.2 for S = 16 %)",
+                   [](auto& p) -> auto& { return p.knocker.a; }),
+           }};
+}
+
+B cr_block() {
+  return B{"cr",
+           "Constant reinforcement (eq. 4): gamma * sign(uc(k) - uc(k-1)) added every scan.",
+           {
+               real<LoopParams>(
+                   "gamma", "%", closed(0, 100), kLive,
+                   "reinforcement (paper: S/2, i.e. 8 for S = 16 %)",
+                   [](auto& p) -> auto& { return p.cr.gamma; }),
+           }};
+}
+
+B supervisor_block() {
+  return B{
+      "supervisor",
+      "The proposed method's supervisor: HOLD after a window TP of calm filtered error "
+      "(|d ef/dt| < delta1), back to COMPENSATING after n_r scans with |e| >= delta2.",
+      {
+          real<LoopParams>(
+              "delta1", "%/s", open_closed(0, 1000), kLive,
+              "threshold on |d ef/dt| (paper: 0.3 simulation, 0.4 pilot)",
+              [](auto& p) -> auto& { return p.supervisor.delta1; }),
+          real<LoopParams>(
+              "tp", "s", open_closed(0, 3600), kLive,
+              "observation window, whole scans, at most 4096 (paper: 4 hk)",
+              [](auto& p) -> auto& { return p.supervisor.tp; }),
+          real<LoopParams>(
+              "delta2_margin", "", closed(0.1, 10), kLive,
+              "delta2 = margin * max|e| over the window (paper: 1.0 sim., 1.2 pilot)",
+              [](auto& p) -> auto& { return p.supervisor.delta2_margin; }),
+          real<LoopParams>(
+              "delta2_min", "%", closed(0, 100), kLive,
+              "floor on delta2, keeps a noise-free loop in HOLD",
+              [](auto& p) -> auto& { return p.supervisor.delta2_min; }),
+          integer<LoopParams>(
+              "n_r", "scans", closed(1, 1000), kLive,
+              "consecutive scans with |e| >= delta2 that end HOLD (paper: 4)",
+              [](auto& p) -> auto& { return p.supervisor.n_r; }),
+          real<LoopParams>(
+              "f_osc", "Hz", closed(0, 1000), kLive,
+              "limit-cycle frequency for the error filter; 0 = measure it in pi mode",
+              [](auto& p) -> auto& { return p.f_osc; }),
+          real<LoopParams>(
+              "f_osc_fallback", "Hz", open_closed(0, 1000), kLive,
+              "used when f_osc = 0 and no oscillation was measured yet",
+              [](auto& p) -> auto& { return p.f_osc_fallback; }),
+          real<LoopParams>(
+              "fc_ratio", "", open_closed(0, 20), kLive, "error-filter cutoff / f_osc (paper: 2)",
+              [](auto& p) -> auto& { return p.fc_ratio; }),
+      }};
+}
+
+B detector_block() {
+  return B{"detector",
+           "On-line limit-cycle detection in pi mode: upward zero crossings of the error beyond "
+           "a hysteresis band; regular periods give f_osc.",
+           {
+               real<LoopParams>(
+                   "hysteresis", "%", closed(0, 50), kLive,
+                   "band the error must leave on both sides for a crossing to count",
+                   [](auto& p) -> auto& { return p.detector.hysteresis; }),
+               integer<LoopParams>(
+                   "cycles", "", closed(2, 16), kLive, "periods averaged",
+                   [](auto& p) -> auto& { return p.detector.cycles; }),
+               real<LoopParams>(
+                   "max_cv", "", open_closed(0, 1), kLive,
+                   "largest std/mean of the periods still called regular",
+                   [](auto& p) -> auto& { return p.detector.max_cv; }),
+               real<LoopParams>(
+                   "min_period", "s", open_closed(0, 1e5), kLive,
+                   "shortest period accepted (more than 2 scans)",
+                   [](auto& p) -> auto& { return p.detector.min_period; }),
+               real<LoopParams>(
+                   "max_period", "s", open_closed(0, 1e5), kLive, "longest period accepted",
+                   [](auto& p) -> auto& { return p.detector.max_period; }),
+           }};
+}
+
+B vr_block() {
+  return B{"vr",
+           "Valve reversal count: the position is low-pass filtered (2nd-order Butterworth) and a "
+           "reversal counts once it has come back by more than the hysteresis.",
+           {
+               real<LoopParams>(
+                   "filter_hz", "Hz", open_closed(0, 1000), kRestart,
+                   "cutoff of the position filter, below 0.45/ts",
+                   [](auto& p) -> auto& { return p.vr.filter_hz; }),
+               real<LoopParams>(
+                   "hysteresis", "%", closed(0, 100), kRestart,
+                   "travel in the new direction before a reversal counts",
+                   [](auto& p) -> auto& { return p.vr.hysteresis; }),
+           }};
+}
+
+B failsafe_block() {
+  return B{
+      "failsafe",
+      "What the loop does on an invalid PV (NaN, out of range, stale, backend fault).",
+      {
+          choice<LoopParams, FailsafeParams::Action>(
+              "action",
+              {{"hold", FailsafeParams::Action::kHoldLast},
+               {"fixed", FailsafeParams::Action::kFixed}},
+              kLive, "hold the last OP, or drive OP to `op`",
+              [](auto& p) -> auto& { return p.failsafe.action; }),
+          real<LoopParams>(
+              "op", "%", closed(0, 100), kLive, "OP for action = fixed",
+              [](auto& p) -> auto& { return p.failsafe.op; }),
+          real<LoopParams>(
+              "recovery", "s", closed(0, 3600), kLive, "valid PV needed before leaving FAILSAFE",
+              [](auto& p) -> auto& { return p.failsafe.recovery; }),
+      }};
+}
+
+}  // namespace
+
+const std::vector<B>& control_blocks() {
+  static const std::vector<B> blocks{pi_block(),         knocker_block(),  cr_block(),
+                                     supervisor_block(), detector_block(), vr_block(),
+                                     failsafe_block()};
+  return blocks;
+}
+
+const B* control_block(std::string_view name) {
+  for (const B& b : control_blocks())
+    if (b.name == name) return &b;
+  return nullptr;
+}
+
+}  // namespace stiction::config
