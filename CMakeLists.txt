@@ -33,6 +33,8 @@ find_package(PkgConfig REQUIRED)
 add_subdirectory(src/control)   # stiction_control: the control core (std + Eigen only)
 add_subdirectory(sim)           # stiction_plant: valve and process models
 add_subdirectory(src/config)    # stiction_config: INI schema, loader, key tables
+add_subdirectory(hal)           # stiction_hal: the I/O interface and its backends
+add_subdirectory(src/daemon)    # stictiond, stictionctl and their libraries
 add_subdirectory(tools)         # stiction-sim lives in sim/runner, scripts here
 
 if(STICTION_TESTS)

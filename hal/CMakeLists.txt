@@ -1,0 +1,4 @@
+# The HAL interface (header-only) and its backends.
+add_library(stiction_hal INTERFACE)
+target_include_directories(stiction_hal INTERFACE ${PROJECT_SOURCE_DIR})
+add_library(stiction::hal ALIAS stiction_hal)

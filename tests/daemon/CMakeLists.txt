@@ -1,0 +1,2 @@
+add_subdirectory(rt)
+add_subdirectory(ctl)
