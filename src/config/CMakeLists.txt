@@ -5,8 +5,9 @@ add_library(stiction_config
   config_error.cpp
   control_keys.cpp
   ini_file.cpp
+  plant_keys.cpp
   schema.cpp)
 target_include_directories(stiction_config PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(stiction_config PUBLIC stiction::control PRIVATE PkgConfig::INIH)
+target_link_libraries(stiction_config PUBLIC stiction::control stiction::plant PRIVATE PkgConfig::INIH)
 stiction_warnings(stiction_config)
 add_library(stiction::config ALIAS stiction_config)

@@ -127,6 +127,10 @@ B detector_block() {
                real<LoopParams>(
                    "max_period", "s", open_closed(0, 1e5), kLive, "longest period accepted",
                    [](auto& p) -> auto& { return p.detector.max_period; }),
+               real<LoopParams>(
+                   "min_mean_error", "%", closed(0, 100), kLive,
+                   "smallest mean |e| per period called an oscillation",
+                   [](auto& p) -> auto& { return p.detector.min_mean_error; }),
            }};
 }
 

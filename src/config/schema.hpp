@@ -60,7 +60,7 @@ struct Key {
   Type type;
   std::string_view unit;  ///< "s", "%", "%/s", "Hz", "" ...
   Range range;            ///< kReal / kInteger only
-  std::string fallback;   ///< default, as it would be written; empty: the key is required
+  std::string fallback;   ///< default, as it would be written
   Reload reload;
   std::string_view doc;
   std::vector<std::string> choices;  ///< kChoice only
@@ -68,6 +68,7 @@ struct Key {
   std::function<std::string(T&, const Value&)> set;
   /// The current value, as config text.
   std::function<std::string(const T&)> get;
+  bool required = false;  ///< must be given; `fallback` is then unused
 };
 
 /// A section's keys. Sections of one kind may repeat under different names
@@ -98,7 +99,7 @@ std::string format_real(double v);
 template <class T>
 void apply_defaults(const Block<T>& block, T& target) {
   for (const Key<T>& k : block.keys) {
-    if (k.fallback.empty()) continue;
+    if (k.required) continue;
     Value v;
     if (parse_value(k.type, k.range, k.choices, k.unit, k.fallback, v).empty()) k.set(target, v);
   }
@@ -127,7 +128,7 @@ void apply_section(const Block<T>& block, const std::string& path, const IniSect
     if (!why.empty()) errors.push_back({path, e.line, section.name, e.key, e.value, why});
   }
   for (const Key<T>& k : block.keys)
-    if (k.fallback.empty() && section.find(k.name) == nullptr)
+    if (k.required && section.find(k.name) == nullptr)
       errors.push_back({path, section.line, section.name, std::string(k.name), "",
                         "this required key (" + std::string(k.doc) + ")"});
 }
@@ -148,7 +149,7 @@ void print_section(const Block<T>& block, const std::string& section, const T& c
     std::string line = std::string(k.name) + " = " + k.get(current);
     if (line.size() < 32) line.resize(32, ' ');
     out << line << " ; " << describe(k) << (k.unit.empty() ? "" : " " + std::string(k.unit))
-        << (k.fallback.empty() ? ", required" : ", default " + k.fallback)
+        << (k.required ? ", required" : ", default " + (k.fallback.empty() ? "empty" : k.fallback))
         << (k.reload == Reload::kLive ? ", SIGHUP" : "") << "\n";
   }
   out << "\n";
@@ -224,9 +225,11 @@ Key<T> boolean(std::string_view name, Reload reload, std::string_view doc, F fie
                 [field](const T& t) { return std::string(field(t) ? "true" : "false"); }};
 }
 
-/// An empty default (in T{}) makes the key required.
+enum class Presence { kOptional, kRequired };
+
 template <class T, class F>
-Key<T> text(std::string_view name, Reload reload, std::string_view doc, F field) {
+Key<T> text(std::string_view name, Reload reload, std::string_view doc, F field,
+            Presence presence = Presence::kOptional) {
   return Key<T>{name,
                 Type::kText,
                 "",
@@ -239,7 +242,8 @@ Key<T> text(std::string_view name, Reload reload, std::string_view doc, F field)
                   field(t) = v.text;
                   return std::string();
                 },
-                [field](const T& t) { return std::string(field(t)); }};
+                [field](const T& t) { return std::string(field(t)); },
+                presence == Presence::kRequired};
 }
 
 /// A key whose value is one of `names`, mapped to `values` of the field's type.
@@ -304,8 +308,10 @@ void document_block(const Block<T>& block, std::string_view section_title, std::
     for (std::size_t p = 0; (p = accepts.find('|', p)) != std::string::npos; p += 2)
       accepts.replace(p, 1, "\\|");
     out << "| `" << k.name << "` | " << accepts << " | " << k.unit << " | "
-        << (k.fallback.empty() ? "required" : "`" + k.fallback + "`") << " | "
-        << (k.reload == Reload::kLive ? "yes" : "no") << " | " << k.doc << " |\n";
+        << (k.required           ? "required"
+            : k.fallback.empty() ? "(empty)"
+                                 : "`" + k.fallback + "`")
+        << " | " << (k.reload == Reload::kLive ? "yes" : "no") << " | " << k.doc << " |\n";
   }
   out << "\n";
 }

@@ -94,7 +94,8 @@ bool Loop::retune(const LoopParams& params) noexcept {
                                 params.detector.cycles != p_.detector.cycles ||
                                 params.detector.max_cv != p_.detector.max_cv ||
                                 params.detector.min_period != p_.detector.min_period ||
-                                params.detector.max_period != p_.detector.max_period;
+                                params.detector.max_period != p_.detector.max_period ||
+                                params.detector.min_mean_error != p_.detector.min_mean_error;
   const ReversalCounterParams vr = p_.vr;  // VR counting is fixed for the loop's life
   p_ = params;
   p_.vr = vr;

@@ -12,6 +12,8 @@ ParamIssue OscillationDetectorParams::validate(double ts) const noexcept {
   if (!(min_period > 2.0 * ts)) return {"min_period", "min_period must exceed two scan periods"};
   if (!(max_period > min_period && max_period <= 1e5))
     return {"max_period", "max_period must exceed min_period (and be at most 1e5 s)"};
+  if (!(min_mean_error >= 0.0 && min_mean_error <= 100.0))
+    return {"min_mean_error", "min_mean_error must be in [0, 100] %"};
   return {};
 }
 
@@ -25,6 +27,8 @@ void OscillationDetector::reset() noexcept {
   armed_ = false;
   t_zero_ = -1.0;
   count_ = 0;
+  sum_abs_ = 0.0;
+  scans_since_ = 0;
   oscillating_ = false;
   period_ = 0.0;
   cv_ = 0.0;
@@ -33,6 +37,8 @@ void OscillationDetector::reset() noexcept {
 void OscillationDetector::step(double e) noexcept {
   if (!std::isfinite(e)) return;
   const double t = static_cast<double>(k_) * ts_;
+  sum_abs_ += std::fabs(e);
+  ++scans_since_;
   if (k_ > 0 && armed_ && e_last_ <= 0.0 && e > 0.0)
     t_zero_ = t - ts_ * e / (e - e_last_);  // linear interpolation of the zero
   if (e < -p_.hysteresis) {
@@ -42,10 +48,17 @@ void OscillationDetector::step(double e) noexcept {
     if (count_ > 0 && t_zero_ - crossings_[static_cast<std::size_t>(count_ - 1)] > p_.max_period)
       count_ = 0;  // too long a gap: what came before is not this oscillation
     if (count_ == p_.cycles + 1) {
-      for (int i = 1; i < count_; ++i)
+      for (int i = 1; i < count_; ++i) {
         crossings_[static_cast<std::size_t>(i - 1)] = crossings_[static_cast<std::size_t>(i)];
+        mean_abs_[static_cast<std::size_t>(i - 1)] = mean_abs_[static_cast<std::size_t>(i)];
+      }
       --count_;
     }
+    // Mean |e| of the period that this crossing closes (entry 0 closes none).
+    mean_abs_[static_cast<std::size_t>(count_)] =
+        count_ > 0 && scans_since_ > 0 ? sum_abs_ / static_cast<double>(scans_since_) : 0.0;
+    sum_abs_ = 0.0;
+    scans_since_ = 0;
     crossings_[static_cast<std::size_t>(count_++)] = t_zero_;
     t_zero_ = -1.0;
     evaluate();
@@ -63,7 +76,8 @@ void OscillationDetector::evaluate() noexcept {
   for (int i = 0; i < n; ++i) {
     const double T =
         crossings_[static_cast<std::size_t>(i + 1)] - crossings_[static_cast<std::size_t>(i)];
-    in_range = in_range && T >= p_.min_period && T <= p_.max_period;
+    in_range = in_range && T >= p_.min_period && T <= p_.max_period &&
+               mean_abs_[static_cast<std::size_t>(i + 1)] >= p_.min_mean_error;
     sum += T;
     sum2 += T * T;
   }

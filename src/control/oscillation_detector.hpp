@@ -16,6 +16,9 @@ struct OscillationDetectorParams {
   double max_cv = 0.25;     ///< largest std/mean of those periods still called regular; (0, 1]
   double min_period = 0.5;  ///< shortest period accepted, s; > 2 Ts
   double max_period = 300;  ///< longest period accepted, s; > min_period
+  /// Smallest mean |e| over each period still called an oscillation, %; [0, 100].
+  /// White noise of std sigma has mean |e| = 0.8 sigma, so 0.3 rejects sigma <= 0.3.
+  double min_mean_error = 0.3;
 
   [[nodiscard]] ParamIssue validate(double ts) const noexcept;
 };
@@ -26,8 +29,11 @@ struct OscillationDetectorParams {
 /// noise does not add crossings; its time is interpolated linearly between the
 /// two samples that straddle zero. The period is the mean spacing of the last
 /// `cycles` crossings, and the loop is called oscillating when that many periods
-/// are within [min_period, max_period] and their coefficient of variation is at
-/// most max_cv. A gap longer than max_period starts over.
+/// are within [min_period, max_period], their coefficient of variation is at
+/// most max_cv, and the mean |e| over each is at least min_mean_error (the
+/// amplitude test of Hägglund's IAE detector: noise crosses zero irregularly, but
+/// with hysteresis alone its crossings are now and then regular by chance). A gap
+/// longer than max_period starts over.
 class OscillationDetector {
  public:
   /// Precondition: !params.validate(ts).
@@ -51,6 +57,9 @@ class OscillationDetector {
   bool armed_ = false;    // went below -hysteresis since the last crossing
   double t_zero_ = -1.0;  // latest upward zero crossing while armed, s
   std::array<double, OscillationDetectorParams::kMaxCycles + 1> crossings_{};
+  std::array<double, OscillationDetectorParams::kMaxCycles + 1> mean_abs_{};  // per period
+  double sum_abs_ = 0.0;  // sum |e| since the last counted crossing
+  std::int64_t scans_since_ = 0;
   int count_ = 0;  // valid entries in crossings_ (oldest first)
   bool oscillating_ = false;
   double period_ = 0.0;

@@ -32,7 +32,8 @@ Block<Demo> demo_block() {
           boolean<Demo>(
               "on", Reload::kLive, "a switch", [](auto& d) -> auto& { return d.on; }),
           text<Demo>(
-              "name", Reload::kRestart, "a name", [](auto& d) -> auto& { return d.name; }),
+              "name", Reload::kRestart, "a name", [](auto& d) -> auto& { return d.name; },
+              Presence::kRequired),
           choice<Demo, Demo::Colour>(
               "colour", {{"red", Demo::Colour::kRed}, {"blue", Demo::Colour::kBlue}}, Reload::kLive,
               "a colour", [](auto& d) -> auto& { return d.colour; }),
@@ -57,7 +58,7 @@ TEST(Schema, DefaultsComeFromTheStruct) {
   EXPECT_EQ(key(b, "gain").fallback, "2.5");
   EXPECT_EQ(key(b, "count").fallback, "3");
   EXPECT_EQ(key(b, "on").fallback, "true");
-  EXPECT_EQ(key(b, "name").fallback, "");  // required
+  EXPECT_TRUE(key(b, "name").required);
   EXPECT_EQ(key(b, "colour").fallback, "blue");
   EXPECT_THROW(key(b, "nope"), std::out_of_range);
 }

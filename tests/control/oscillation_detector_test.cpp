@@ -24,12 +24,40 @@ TEST(OscillationDetector, MeasuresTheLimitCyclePeriodThroughNoise) {
   EXPECT_NEAR(d.frequency_hz(), 1 / 3.4, 0.003);
 }
 
-TEST(OscillationDetector, NoiseAloneIsNotAnOscillation) {
+TEST(OscillationDetector, NoiseAloneIsNeverAnOscillation) {
+  // With hysteresis alone, noise of sigma 0.2 passed as "regular" about once a
+  // minute (a stuck loop then got a 1.4 s "limit cycle"); the mean-|e| test stops it.
   OscillationDetector d(OscillationDetectorParams{}, kTs);
   std::mt19937_64 rng(3);
   std::normal_distribution<double> noise(0.0, 0.2);
-  for (int k = 0; k < 4000; ++k) d.step(noise(rng));
+  int flagged = 0;
+  for (int k = 0; k < 200000; ++k) {  // 10,000 s
+    d.step(noise(rng));
+    flagged += d.oscillating();
+  }
+  EXPECT_EQ(flagged, 0);
+  OscillationDetectorParams no_amplitude_test;
+  no_amplitude_test.min_mean_error = 0.0;
+  OscillationDetector h(no_amplitude_test, kTs);
+  flagged = 0;
+  for (int k = 0; k < 200000; ++k) {
+    h.step(noise(rng));
+    flagged += h.oscillating();
+  }
+  EXPECT_GT(flagged, 0);  // the failure the amplitude test exists for
+}
+
+TEST(OscillationDetector, SmallOscillationBelowTheAmplitudeTestIsIgnored) {
+  OscillationDetectorParams p;
+  OscillationDetector d(p, kTs);
+  // A clean 0.4 % sine: mean |e| = 0.25 < 0.3.
+  for (int k = 0; k < 4000; ++k) d.step(0.4 * std::sin(2 * std::numbers::pi * k * kTs / 5.0));
   EXPECT_FALSE(d.oscillating());
+  p.min_mean_error = 0.2;
+  OscillationDetector lower(p, kTs);
+  for (int k = 0; k < 4000; ++k) lower.step(0.4 * std::sin(2 * std::numbers::pi * k * kTs / 5.0));
+  EXPECT_TRUE(lower.oscillating());
+  EXPECT_NEAR(lower.period(), 5.0, 0.01);
 }
 
 TEST(OscillationDetector, NeedsTheConfiguredNumberOfCycles) {

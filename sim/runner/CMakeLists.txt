@@ -1,0 +1,21 @@
+# stiction-sim: the experiment runner (paper study and beyond).
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(stiction_runner
+  experiment_loader.cpp
+  progress_bar.cpp
+  report.cpp
+  scenario.cpp
+  table3.cpp)
+target_include_directories(stiction_runner PUBLIC ${PROJECT_SOURCE_DIR}/sim)
+target_link_libraries(stiction_runner
+  PUBLIC stiction::config stiction::plant stiction::control nlohmann_json::nlohmann_json
+         Threads::Threads)
+stiction_warnings(stiction_runner)
+add_library(stiction::runner ALIAS stiction_runner)
+
+add_executable(stiction-sim stiction_sim_main.cpp)
+target_link_libraries(stiction-sim PRIVATE stiction::runner CLI11::CLI11)
+stiction_warnings(stiction-sim)

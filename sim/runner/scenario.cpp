@@ -1,0 +1,92 @@
+#include "runner/scenario.hpp"
+
+#include <cmath>
+
+#include "control/performance_indexes.hpp"
+
+namespace stiction::runner {
+
+std::vector<Scenario> scenarios_of(const Experiment& e) {
+  Scenario base;
+  base.label = e.spec.name;
+  base.ts = e.spec.ts;
+  base.duration = e.spec.duration;
+  base.modes = e.spec.modes;
+  base.sp = e.spec.sp;
+  base.load = e.spec.load;
+  base.windows = e.spec.windows;
+  base.loop = e.loop;
+  base.plant = e.plant;
+  if (e.spec.variants.empty()) return {base};
+  std::vector<Scenario> out;
+  for (control::Mode v : e.spec.variants) {
+    Scenario s = base;
+    s.label = e.spec.name + "_" + std::string(to_string(v));
+    for (TimedMode& m : s.modes)
+      if (m.variant) m.mode = v;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+namespace {
+// Index into a schedule for time t (schedules start at 0, times increase).
+template <class V>
+std::size_t advance_to(const std::vector<V>& v, std::size_t i, double t) {
+  while (i + 1 < v.size() && v[i + 1].t <= t + 1e-9) ++i;
+  return i;
+}
+}  // namespace
+
+RunResult run_scenario(const Scenario& s, std::vector<TraceRow>* trace) {
+  control::Loop loop(s.loop, s.modes.front().mode);
+  sim::Plant plant(s.plant);
+  std::vector<control::PerformanceIndexes> windows;
+  windows.reserve(s.windows.size());
+  for (std::size_t i = 0; i < s.windows.size(); ++i) windows.emplace_back(s.loop.vr, s.ts);
+
+  const auto scans = static_cast<long>(std::llround(s.duration / s.ts));
+  if (trace) trace->reserve(trace->size() + static_cast<std::size_t>(scans));
+  RunResult r;
+  r.label = s.label;
+  std::size_t mi = 0, si = 0, li = 0;
+  control::LoopState last_state = loop.state();
+  for (long k = 0; k < scans; ++k) {
+    const double t = static_cast<double>(k) * s.ts;
+    const std::size_t m = advance_to(s.modes, mi, t);
+    if (m != mi) {
+      mi = m;
+      loop.set_mode(s.modes[mi].mode);
+    }
+    si = advance_to(s.sp, si, t);
+    li = advance_to(s.load, li, t);
+    plant.set_load(s.load[li].value);
+    const double sp = s.sp[si].value;
+    const double pv = plant.measure();
+    const double stem = plant.stem();
+    const control::LoopOutput out = loop.step({sp, pv, control::PvQuality::kGood, stem});
+
+    if (out.state == control::LoopState::kHold && last_state != control::LoopState::kHold) {
+      ++r.hold_entries;
+      if (r.first_hold < 0) r.first_hold = t;
+    }
+    last_state = out.state;
+    const control::IndexSample sample{out.e,
+                                      stem,
+                                      out.op,
+                                      out.pulse,
+                                      out.state == control::LoopState::kHold,
+                                      out.state == control::LoopState::kFailsafe};
+    for (std::size_t w = 0; w < windows.size(); ++w)
+      if (t >= s.windows[w].start - 1e-9 && t < s.windows[w].end - 1e-9) windows[w].step(sample);
+    if (trace) trace->push_back({t, sp, pv, out.op, stem, out.state});
+    plant.advance(out.op, s.ts);
+  }
+  for (std::size_t w = 0; w < windows.size(); ++w)
+    r.windows.push_back({s.windows[w], windows[w].snapshot()});
+  r.total = loop.total_indexes();
+  r.f_osc_measured = loop.measured_f_osc();
+  return r;
+}
+
+}  // namespace stiction::runner

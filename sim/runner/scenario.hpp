@@ -1,0 +1,55 @@
+// One closed-loop run: the Loop against the Plant, scan by scan.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "control/loop.hpp"
+#include "runner/experiment.hpp"
+#include "sim/plant.hpp"
+
+namespace stiction::runner {
+
+/// A fully resolved run: the experiment's schedules with any variant filled in,
+/// and the loop and plant parameters it runs with.
+struct Scenario {
+  std::string label;  ///< names the CSV (the experiment name, "_variant" appended)
+  double ts = 0.05;
+  double duration = 400;
+  std::vector<TimedMode> modes;
+  std::vector<TimedValue> sp;
+  std::vector<TimedValue> load;
+  std::vector<Window> windows;
+  control::LoopParams loop;
+  sim::PlantParams plant;
+};
+
+/// The scenarios of a timeseries experiment: one, or one per variant.
+[[nodiscard]] std::vector<Scenario> scenarios_of(const Experiment& e);
+
+struct TraceRow {
+  double t, sp, pv, op, stem;
+  control::LoopState state;
+};
+
+struct WindowResult {
+  Window window;
+  control::IndexSnapshot indexes;
+};
+
+struct RunResult {
+  std::string label;
+  std::vector<WindowResult> windows;
+  control::IndexSnapshot total;
+  double f_osc_measured = 0;  ///< Hz, from the pi phases (0: none)
+  int hold_entries = 0;       ///< transitions into HOLD
+  double first_hold = -1;     ///< s, time of the first HOLD (-1: never)
+};
+
+/// Per scan k at t = k ts (the daemon's sim backend does the same, in this order):
+///   apply the schedules at t; pv = plant.measure(); out = loop.step(sp, pv, stem);
+///   windows with start <= t < end accumulate; plant.advance(out.op, ts).
+/// `trace`, if given, receives every scan.
+[[nodiscard]] RunResult run_scenario(const Scenario& s, std::vector<TraceRow>* trace = nullptr);
+
+}  // namespace stiction::runner

@@ -1,0 +1,213 @@
+#include "config/plant_keys.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace stiction::config {
+
+using B = Block<PlantSpec>;
+using Model = ProcessSpec::Model;
+constexpr Reload kRestart = Reload::kRestart;
+
+namespace {
+
+// "r11 r12; r21 r22" -> rows x cols; throws naming the key.
+sim::ProcessMatrix parse_matrix(const std::string& key, const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::stringstream all(text);
+  std::string row_text;
+  while (std::getline(all, row_text, ';')) {
+    std::stringstream row(row_text);
+    std::vector<double> row_values;
+    std::string item;
+    while (row >> item) {
+      Value v;
+      if (!parse_value(Type::kReal, {}, {}, "", item, v).empty())
+        throw std::invalid_argument(key + ": \"" + item + "\" is not a number");
+      row_values.push_back(v.real);
+    }
+    if (!row_values.empty()) rows.push_back(row_values);
+  }
+  if (rows.empty()) throw std::invalid_argument(key + " is empty: rows separated by ';'");
+  const std::size_t cols = rows.front().size();
+  for (const auto& r : rows)
+    if (r.size() != cols) throw std::invalid_argument(key + ": rows differ in length");
+  if (rows.size() > sim::kMaxProcessOrder || cols > sim::kMaxProcessOrder)
+    throw std::invalid_argument(key + ": larger than order 8");
+  sim::ProcessMatrix m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+  return m;
+}
+
+B valve_block() {
+  return B{"valve",
+           "Pneumatic valve with Karnopp friction (paper Table 1, after Garcia 2008). Fs and Fc "
+           "follow from S and J: Fs = (S + J)/200 k x_span, Fc = (S - J)/200 k x_span.",
+           {
+               real<PlantSpec>(
+                   "s", "%", Range{0, 100, false, true}, kRestart,
+                   "S, dead band + stick band (paper Table 3: 12 + J)",
+                   [](auto& p) -> auto& { return p.valve.s; }),
+               real<PlantSpec>(
+                   "j", "%", closed(0, 100), kRestart, "J, slip jump",
+                   [](auto& p) -> auto& { return p.valve.j; }),
+               real<PlantSpec>(
+                   "mass", "kg", open_closed(0, 1e4), kRestart, "moving mass m",
+                   [](auto& p) -> auto& { return p.valve.mass; }),
+               real<PlantSpec>(
+                   "spring", "N/m", open_closed(0, 1e9), kRestart, "spring constant k",
+                   [](auto& p) -> auto& { return p.valve.spring; }),
+               real<PlantSpec>(
+                   "viscous", "N s/m", open_closed(0, 1e9), kRestart,
+                   "viscous friction Fv (the stem must stay overdamped)",
+                   [](auto& p) -> auto& { return p.valve.viscous; }),
+               real<PlantSpec>(
+                   "stribeck_velocity", "m/s", open_closed(0, 1), kRestart, "Stribeck velocity vs",
+                   [](auto& p) -> auto& { return p.valve.stribeck_velocity; }),
+               real<PlantSpec>(
+                   "stick_band", "m/s", open_closed(0, 1), kRestart, "Karnopp stick band DV",
+                   [](auto& p) -> auto& { return p.valve.stick_band; }),
+               real<PlantSpec>(
+                   "stroke", "m", open_closed(0, 10), kRestart, "full stroke x_span",
+                   [](auto& p) -> auto& { return p.valve.stroke; }),
+               real<PlantSpec>(
+                   "area", "m^2", open_closed(0, 100), kRestart,
+                   "diaphragm area Sa (reported pressure only)",
+                   [](auto& p) -> auto& { return p.valve.area; }),
+               real<PlantSpec>(
+                   "substep", "s", open_closed(0, 1e-4), kRestart,
+                   "smallest RK4 step in the stick/Stribeck region",
+                   [](auto& p) -> auto& { return p.valve.substep; }),
+           }};
+}
+
+B process_block() {
+  return B{
+      "process",
+      "The process from stem position (%) to PV (%): K e^(-theta s)/(tau s + 1) (paper eq. "
+      "5 by default), two lags, an integrator, or any state-space model, all discretised "
+      "exactly (zero-order hold) at the plant step.",
+      {
+          choice<PlantSpec, Model>(
+              "model",
+              {{"first_order", Model::kFirstOrder},
+               {"second_order", Model::kSecondOrder},
+               {"integrating", Model::kIntegrating},
+               {"state_space", Model::kStateSpace}},
+              kRestart, "process structure", [](auto& p) -> auto& { return p.process.model; }),
+          real<PlantSpec>(
+              "gain", "%/%", closed(-1e3, 1e3), kRestart,
+              "static gain K (per second for integrating)",
+              [](auto& p) -> auto& { return p.process.gain; }),
+          real<PlantSpec>(
+              "tau", "s", open_closed(0, 1e5), kRestart,
+              "first time constant (pilot plant eq. 9: 0.6)",
+              [](auto& p) -> auto& { return p.process.tau; }),
+          real<PlantSpec>(
+              "tau2", "s", open_closed(0, 1e5), kRestart, "second time constant (second_order)",
+              [](auto& p) -> auto& { return p.process.tau2; }),
+          real<PlantSpec>(
+              "dead_time", "s", closed(0, 3600), kRestart,
+              "dead time theta (pilot plant eq. 9: 0.05)",
+              [](auto& p) -> auto& { return p.process.dead_time; }),
+          text<PlantSpec>(
+              "a", kRestart, "state_space A, rows separated by ';'",
+              [](auto& p) -> auto& { return p.process.a; }),
+          text<PlantSpec>(
+              "b", kRestart, "state_space B (a column: '1; 0')",
+              [](auto& p) -> auto& { return p.process.b; }),
+          text<PlantSpec>(
+              "c", kRestart, "state_space C (a row: '0 1')",
+              [](auto& p) -> auto& { return p.process.c; }),
+          real<PlantSpec>(
+              "d", "", closed(-1e3, 1e3), kRestart, "state_space D",
+              [](auto& p) -> auto& { return p.process.d; }),
+      }};
+}
+
+B noise_block() {
+  return B{"noise",
+           "White Gaussian noise added to the measured PV (not to the process). The paper's "
+           "\"variance 0.2 %\" is read as a standard deviation (plant.md).",
+           {
+               real<PlantSpec>(
+                   "sigma", "%", closed(0, 100), kRestart, "standard deviation",
+                   [](auto& p) -> auto& { return p.noise.sigma; }),
+               integer<PlantSpec>(
+                   "seed", "", closed(0, 9.0e15), kRestart,
+                   "random seed; the same seed repeats a run exactly",
+                   [](auto& p) -> auto& { return p.noise.seed; }),
+           }};
+}
+
+B plant_block_def() {
+  return B{"plant",
+           "Integration of the plant. The valve is integrated event by event (closed form while "
+           "sliding, RK4 near zero velocity); the process by exact ZOH at this step.",
+           {
+               real<PlantSpec>(
+                   "step", "s", open_closed(0, 0.1), kRestart,
+                   "plant step; the scan period must be a whole multiple of it",
+                   [](auto& p) -> auto& { return p.step; }),
+           }};
+}
+
+}  // namespace
+
+sim::PlantParams PlantSpec::build() const {
+  sim::PlantParams p;
+  p.valve = valve;
+  p.noise = noise;
+  p.step = step;
+  const ProcessSpec& s = process;
+  switch (s.model) {
+    case Model::kFirstOrder:
+      p.process = sim::ProcessParams::first_order(s.gain, s.tau, s.dead_time);
+      break;
+    case Model::kSecondOrder:
+      p.process = sim::ProcessParams::second_order(s.gain, s.tau, s.tau2, s.dead_time);
+      break;
+    case Model::kIntegrating:
+      p.process = sim::ProcessParams::integrating(s.gain, s.dead_time);
+      break;
+    case Model::kStateSpace:
+      p.process = sim::ProcessParams::state_space(parse_matrix("a", s.a), parse_matrix("b", s.b),
+                                                  parse_matrix("c", s.c), s.d, s.dead_time);
+      break;
+  }
+  return p;
+}
+
+const std::vector<B>& plant_blocks() {
+  static const std::vector<B> blocks{valve_block(), process_block(), noise_block(),
+                                     plant_block_def()};
+  return blocks;
+}
+
+const B* plant_block(std::string_view name) {
+  for (const B& b : plant_blocks())
+    if (b.name == name) return &b;
+  return nullptr;
+}
+
+namespace detail {
+
+std::string_view plant_block_of_key(std::string_view key) {
+  for (const B& b : plant_blocks())
+    if (b.find(key)) return b.name;
+  return "plant";  // "ts": the scan period against the plant step
+}
+
+void report_plant_issue(const IniFile& file, const std::string& section, std::string_view key,
+                        std::string_view what, ConfigErrors& errors) {
+  const std::string k = key == "ts" ? "step" : std::string(key);
+  const IniSection* s = file.find(section);
+  const IniEntry* entry = s ? s->find(k) : nullptr;
+  errors.push_back(ConfigError{file.path, entry ? entry->line : (s ? s->line : 0), section, k,
+                               entry ? entry->value : "(default)", std::string(what)});
+}
+
+}  // namespace detail
+}  // namespace stiction::config
