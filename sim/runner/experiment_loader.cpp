@@ -316,13 +316,14 @@ const std::vector<Block<E>>& experiment_blocks() {
 }
 
 // Apply one section of `file` (or of the overrides) to the experiment.
-void apply(const IniFile& file, const IniSection& s, Experiment& e, ConfigErrors& errors) {
+void apply(const IniFile& file, const IniSection& s, Experiment& e, ConfigErrors& errors,
+           config::Apply how = config::Apply::kAll) {
   for (const auto& b : experiment_blocks())
-    if (b.name == s.name) return config::apply_section(b, file.path, s, e, errors);
+    if (b.name == s.name) return config::apply_section(b, file.path, s, e, errors, how);
   if (const auto* b = config::control_block(s.name))
-    return config::apply_section(*b, file.path, s, e.loop, errors);
+    return config::apply_section(*b, file.path, s, e.loop, errors, how);
   if (const auto* b = config::plant_block(s.name))
-    return config::apply_section(*b, file.path, s, e.plant_spec, errors);
+    return config::apply_section(*b, file.path, s, e.plant_spec, errors, how);
   std::string known;
   for (const auto& b : experiment_blocks())
     known += std::string(known.empty() ? "" : ", ") + "[" + std::string(b.name) + "]";
@@ -418,7 +419,7 @@ Experiment load_one(const std::string& path, const IniFile& overrides, ConfigErr
     const bool known = config::control_block(s.name) || config::plant_block(s.name) ||
                        std::any_of(experiment_blocks().begin(), experiment_blocks().end(),
                                    [&](const auto& b) { return b.name == s.name; });
-    if (known || depth == 0) apply(overrides, s, e, errors);
+    if (known || depth == 0) apply(overrides, s, e, errors, config::Apply::kOverlay);
   }
   if (!errors.empty()) return e;
   if (!file.find("experiment"))

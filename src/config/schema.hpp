@@ -105,14 +105,19 @@ void apply_defaults(const Block<T>& block, T& target) {
   }
 }
 
-/// Apply one section to `target`: unknown keys, bad values and missing
-/// required keys are appended to `errors` with file:line. Keys not in the
-/// file keep whatever `target` had (normally the defaults).
-/// `only_live`: apply only keys marked Reload::kLive (SIGHUP); others are
-/// checked but not applied.
+/// How apply_section() treats a section.
+enum class Apply {
+  kAll,       ///< a section of a file: every key applies, required keys must be there
+  kOverlay,   ///< an override on top of a file (--set): required keys are not needed
+  kLiveOnly,  ///< SIGHUP: only Reload::kLive keys apply; the others are checked only
+};
+
+/// Apply one section to `target`: unknown keys, bad values and (for kAll)
+/// missing required keys are appended to `errors` with file:line. Keys not in
+/// the section keep whatever `target` had (normally the defaults).
 template <class T>
 void apply_section(const Block<T>& block, const std::string& path, const IniSection& section,
-                   T& target, ConfigErrors& errors, bool only_live = false) {
+                   T& target, ConfigErrors& errors, Apply how = Apply::kAll) {
   for (const IniEntry& e : section.entries) {
     const Key<T>* k = block.find(e.key);
     if (k == nullptr) {
@@ -124,11 +129,12 @@ void apply_section(const Block<T>& block, const std::string& path, const IniSect
     }
     Value v;
     std::string why = parse_value(k->type, k->range, k->choices, k->unit, e.value, v);
-    if (why.empty() && (!only_live || k->reload == Reload::kLive)) why = k->set(target, v);
+    if (why.empty() && (how != Apply::kLiveOnly || k->reload == Reload::kLive))
+      why = k->set(target, v);
     if (!why.empty()) errors.push_back({path, e.line, section.name, e.key, e.value, why});
   }
   for (const Key<T>& k : block.keys)
-    if (k.required && section.find(k.name) == nullptr)
+    if (how == Apply::kAll && k.required && section.find(k.name) == nullptr)
       errors.push_back({path, section.line, section.name, std::string(k.name), "",
                         "this required key (" + std::string(k.doc) + ")"});
 }

@@ -40,11 +40,11 @@ Block<Demo> demo_block() {
       }};
 }
 
-ConfigErrors apply_text(const std::string& text, Demo& d, bool only_live = false) {
+ConfigErrors apply_text(const std::string& text, Demo& d, Apply how = Apply::kAll) {
   const IniFile f = parse_ini("d.ini", text);
   EXPECT_TRUE(f.errors.empty());
   ConfigErrors errors;
-  apply_section(demo_block(), f.path, f.sections.at(0), d, errors, only_live);
+  apply_section(demo_block(), f.path, f.sections.at(0), d, errors, how);
   return errors;
 }
 
@@ -100,7 +100,7 @@ TEST(Schema, RejectsNonFiniteAndTrailingJunk) {
 
 TEST(Schema, OnlyLiveKeysApplyOnReload) {
   Demo d;
-  const auto errors = apply_text("[demo]\ngain = 7\ncount = 1\nname = y\n", d, true);
+  const auto errors = apply_text("[demo]\ngain = 7\ncount = 1\nname = y\n", d, Apply::kLiveOnly);
   EXPECT_TRUE(errors.empty());
   EXPECT_EQ(d.gain, 7.0);  // live
   EXPECT_EQ(d.count, 3);   // restart-only: unchanged

@@ -1,0 +1,12 @@
+stiction_test(runner_test
+  SOURCES experiment_loader_test.cpp
+  LIBS stiction::runner
+  LABELS unit runner)
+target_compile_definitions(runner_test PRIVATE STICTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The paper's study: slower (a few seconds), simulation tests beside the unit tests.
+stiction_test(paper_study_test
+  SOURCES paper_study_test.cpp
+  LIBS stiction::runner
+  LABELS sim study)
+target_compile_definitions(paper_study_test PRIVATE STICTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
