@@ -1,1 +1,24 @@
-# placeholder
+# stiction_rt's tests. rt_test checks logic (exact); rt_timing_test runs
+# against the real clock (tolerances for the machine, exactness for the logic).
+stiction_test(rt_test
+  SOURCES
+    latency_stats_test.cpp
+    log_drain_test.cpp
+    log_queue_test.cpp
+    log_writer_test.cpp
+    notifier_test.cpp
+    rate_limiter_test.cpp
+    realtime_setup_test.cpp
+    scan_metrics_test.cpp
+    scan_timer_test.cpp
+    snapshot_test.cpp
+    spsc_queue_test.cpp
+  LIBS stiction::rt
+  LABELS unit rt)
+
+stiction_test(rt_timing_test
+  SOURCES
+    scan_timer_timing_test.cpp
+    watchdog_timing_test.cpp
+  LIBS stiction::rt
+  LABELS unit rt)
