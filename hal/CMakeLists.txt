@@ -2,3 +2,5 @@
 add_library(stiction_hal INTERFACE)
 target_include_directories(stiction_hal INTERFACE ${PROJECT_SOURCE_DIR})
 add_library(stiction::hal ALIAS stiction_hal)
+
+add_subdirectory(sim)        # in-process Karnopp plant (default backend)

@@ -1,0 +1,11 @@
+#include "daemon/backend_config.hpp"
+#include "daemon/backends/sim_backend_config.hpp"
+
+namespace stiction::daemon {
+
+const std::vector<BackendKind>& backend_kinds() {
+  static const std::vector<BackendKind> kinds{sim_backend_kind()};
+  return kinds;
+}
+
+}  // namespace stiction::daemon

@@ -1,0 +1,20 @@
+// Requests handed to the scan thread through lock-free queues.
+#pragma once
+
+#include <cstdint>
+
+#include "control/loop.hpp"
+
+namespace stiction::daemon {
+
+struct Command {
+  enum class Kind : std::uint8_t { kSp, kMode, kManualOp, kResetIndexes, kRetune };
+  Kind kind = Kind::kSp;
+  std::uint32_t loop = 0;                   ///< index into the daemon's loops
+  std::uint64_t seq = 0;                    ///< echoed in LoopStatus::commands once applied
+  double value = 0;                         ///< kSp, kManualOp
+  control::Mode mode = control::Mode::kPi;  ///< kMode
+  control::LoopParams params;               ///< kRetune
+};
+
+}  // namespace stiction::daemon

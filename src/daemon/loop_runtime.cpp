@@ -1,0 +1,165 @@
+#include "daemon/loop_runtime.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "daemon/rt/monotonic_clock.hpp"
+
+namespace stiction::daemon {
+
+LatencySummary summarize(const rt::LatencyStats& s) noexcept {
+  return LatencySummary{s.count(), s.min(), s.mean(), s.percentile(50), s.percentile(99), s.max()};
+}
+
+LoopRuntime::LoopRuntime(const LoopConfig& config, std::unique_ptr<hal::Backend> backend)
+    : config_(config),
+      name_(config.name),
+      backend_(std::move(backend)),
+      loop_(config.params, config.settings.mode),
+      sp_(config.settings.sp) {
+  loop_.set_manual_op(config.settings.manual_op);
+}
+
+bool LoopRuntime::open(std::string& error) {
+  const hal::Status s = backend_->open();
+  if (s != hal::Status::kOk) {
+    error = "loop " + name_ + ": backend " + std::string(backend_->kind()) + " did not open (" +
+            std::string(to_string(s)) + "): " + std::string(backend_->error());
+    return false;
+  }
+  open_ = true;
+  // An initial snapshot so status is meaningful before the first scan.
+  publish(control::LoopOutput{loop_.last_op(), loop_.last_op(), 0, 0, loop_.state()}, in_);
+  return true;
+}
+
+void LoopRuntime::scan(std::int64_t now_ns, rt::LogQueue& log) noexcept {
+  const hal::Status rs = backend_->read(now_ns, in_);
+  last_status_ = rs;
+  FaultKind fault = FaultKind::kNone;
+  if (rs != hal::Status::kOk && rs != hal::Status::kNoData) {
+    fault = FaultKind::kBackend;
+  } else if (in_.quality == hal::Quality::kBad) {
+    fault = FaultKind::kBackend;
+  } else if (!std::isfinite(in_.pv)) {
+    fault = FaultKind::kNotFinite;
+  } else if (in_.pv < config_.settings.pv_min || in_.pv > config_.settings.pv_max) {
+    fault = FaultKind::kOutOfRange;
+  }
+  if (std::isfinite(in_.sp_command)) sp_ = in_.sp_command;
+  if (in_.mode_command >= 0 && in_.mode_command < static_cast<int>(std::size(control::kAllModes)))
+    loop_.set_mode(control::kAllModes[in_.mode_command]);
+
+  if (fault != FaultKind::kNone && !faulted_) {
+    ++faults_;
+    last_fault_ = fault;
+    last_fault_status_ = rs;
+    log.log(rt::LogLevel::kWarning, "loop %s: FAILSAFE: %s (backend %s, pv %g)", name_.c_str(),
+            to_string(fault).data(), to_string(rs).data(), in_.pv);
+  } else if (fault == FaultKind::kNone && faulted_) {
+    log.log(rt::LogLevel::kInfo, "loop %s: PV valid again (%g); recovering", name_.c_str(), in_.pv);
+  }
+  faulted_ = fault != FaultKind::kNone;
+
+  const control::PvQuality q = faulted_ ? control::PvQuality::kBad
+                               : in_.quality == hal::Quality::kUncertain
+                                   ? control::PvQuality::kUncertain
+                                   : control::PvQuality::kGood;
+  const control::LoopOutput out = loop_.step(
+      {sp_, faulted_ ? std::numeric_limits<double>::quiet_NaN() : in_.pv, q, in_.position});
+
+  const hal::Output o{out.op, sp_, in_.pv, static_cast<std::uint8_t>(out.state),
+                      static_cast<std::uint16_t>(faulted_ ? 1u : 0u)};
+  const hal::Status ws = backend_->write(now_ns, o);
+  if (ws != hal::Status::kOk) {
+    ++write_errors_;
+    if (!write_failed_)
+      log.log(rt::LogLevel::kWarning, "loop %s: writing OP failed (%s)", name_.c_str(),
+              to_string(ws).data());
+  } else if (write_failed_) {
+    log.log(rt::LogLevel::kInfo, "loop %s: writing OP works again", name_.c_str());
+  }
+  write_failed_ = ws != hal::Status::kOk;
+
+  if (in_.stamp_ns > 0) {
+    std::int64_t done = 0;
+    if (rt::monotonic_now(done) == 0) pv_to_op_.record(done - in_.stamp_ns);
+  }
+  ++scans_;
+  publish(out, in_);
+}
+
+void LoopRuntime::apply(const Command& c, rt::LogQueue& log) noexcept {
+  switch (c.kind) {
+    case Command::Kind::kSp:
+      sp_ = c.value;
+      break;
+    case Command::Kind::kMode:
+      loop_.set_mode(c.mode);
+      log.log(rt::LogLevel::kInfo, "loop %s: mode %s", name_.c_str(), to_string(c.mode).data());
+      break;
+    case Command::Kind::kManualOp:
+      loop_.set_manual_op(c.value);
+      break;
+    case Command::Kind::kResetIndexes:
+      loop_.reset_segment_indexes();
+      break;
+    case Command::Kind::kRetune:
+      if (!loop_.retune(c.params))
+        log.log(rt::LogLevel::kError, "loop %s: retune refused (invalid parameters)",
+                name_.c_str());
+      break;
+  }
+  commands_ = c.seq;
+}
+
+void LoopRuntime::shutdown(std::int64_t now_ns, rt::LogQueue& log) noexcept {
+  if (!open_) return;
+  const double op = config_.settings.shutdown == LoopSettings::Shutdown::kValue
+                        ? config_.settings.shutdown_op
+                        : loop_.last_op();
+  const hal::Status ws = backend_->write(
+      now_ns, hal::Output{op, sp_, in_.pv, static_cast<std::uint8_t>(loop_.state()), 0});
+  if (ws != hal::Status::kOk)
+    log.log(rt::LogLevel::kError, "loop %s: writing the shutdown OP failed (%s)", name_.c_str(),
+            to_string(ws).data());
+  backend_->close();
+  open_ = false;
+}
+
+void LoopRuntime::publish(const control::LoopOutput& out, const hal::Input& in) noexcept {
+  // Percentiles walk the histogram: refresh them every 16 scans only.
+  if ((scans_ & 15) == 0) pv_to_op_summary_ = summarize(pv_to_op_);
+  LoopStatus s;
+  s.scan = scans_;
+  s.t = static_cast<double>(scans_) * config_.params.ts;
+  s.sp = sp_;
+  s.pv = in.pv;
+  s.op = out.op;
+  s.e = out.e;
+  s.uc = out.uc;
+  s.pulse = out.pulse;
+  s.position = in.position;
+  s.mode = loop_.mode();
+  s.state = out.state;
+  s.total = loop_.total_indexes();
+  s.segment = loop_.segment_indexes();
+  s.f_osc_measured = loop_.measured_f_osc();
+  s.filter_cutoff = loop_.filter_cutoff();
+  s.delta2 = loop_.supervisor().delta2();
+  s.manual_op = loop_.manual_op();
+  s.faults = faults_;
+  s.fault_active = faulted_;
+  s.last_fault = last_fault_;
+  s.backend_status = last_status_;
+  s.last_fault_status = last_fault_status_;
+  s.write_errors = write_errors_;
+  s.commands = commands_;
+  s.pv_to_op = pv_to_op_summary_;
+  const auto counters = backend_->counters();
+  s.counter_count = static_cast<std::uint32_t>(std::min(counters.size(), kMaxCounters));
+  for (std::size_t i = 0; i < s.counter_count; ++i) s.counters[i] = counters[i];
+  status_.publish(s);
+}
+
+}  // namespace stiction::daemon

@@ -1,0 +1,69 @@
+// One loop in the running daemon: backend read -> Loop step -> backend write ->
+// status snapshot, once per scan, on the scan thread.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "control/loop.hpp"
+#include "daemon/command.hpp"
+#include "daemon/daemon_config.hpp"
+#include "daemon/rt/latency_stats.hpp"
+#include "daemon/rt/log_queue.hpp"
+#include "daemon/rt/snapshot.hpp"
+#include "daemon/status.hpp"
+#include "hal/backend.hpp"
+
+namespace stiction::daemon {
+
+/// Maps backend results to PV quality and faults:
+/// - read() kOk / kNoData: the sample (kNoData keeps the previous one) is used
+///   if finite and within [pv_min, pv_max], else a fault;
+/// - any other status is a backend fault.
+/// A fault is logged once when it starts and once when it clears (through the
+/// scan thread's log queue), counted, and the Loop goes to FAILSAFE.
+/// scan() and apply() never allocate, block or throw.
+class LoopRuntime {
+ public:
+  LoopRuntime(const LoopConfig& config, std::unique_ptr<hal::Backend> backend);
+
+  /// Start-up: open the backend; false with `error` set if it failed.
+  bool open(std::string& error);
+  void scan(std::int64_t now_ns, rt::LogQueue& log) noexcept;
+  void apply(const Command& c, rt::LogQueue& log) noexcept;
+  /// Write the configured shutdown OP, then close the backend.
+  void shutdown(std::int64_t now_ns, rt::LogQueue& log) noexcept;
+
+  [[nodiscard]] const std::string& name() const noexcept { return name_; }
+  [[nodiscard]] const LoopConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const rt::Snapshot<LoopStatus>& status() const noexcept { return status_; }
+  [[nodiscard]] const control::Loop& loop() const noexcept { return loop_; }
+
+ private:
+  void publish(const control::LoopOutput& out, const hal::Input& in) noexcept;
+
+  const LoopConfig& config_;
+  std::string name_;
+  std::unique_ptr<hal::Backend> backend_;
+  control::Loop loop_;
+  double sp_;
+  hal::Input in_{};  // persists: kNoData keeps the last sample
+  bool open_ = false;
+  bool faulted_ = false;
+  bool write_failed_ = false;
+  std::uint64_t faults_ = 0;
+  std::uint64_t write_errors_ = 0;
+  std::uint64_t commands_ = 0;
+  FaultKind last_fault_ = FaultKind::kNone;
+  hal::Status last_status_ = hal::Status::kOk;
+  hal::Status last_fault_status_ = hal::Status::kOk;
+  std::int64_t scans_ = 0;
+  rt::LatencyStats pv_to_op_;
+  LatencySummary pv_to_op_summary_{};
+  rt::Snapshot<LoopStatus> status_{LoopStatus{}};
+};
+
+/// LatencyStats -> the published summary.
+[[nodiscard]] LatencySummary summarize(const rt::LatencyStats& s) noexcept;
+
+}  // namespace stiction::daemon

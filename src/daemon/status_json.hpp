@@ -1,0 +1,30 @@
+// The status the daemon reports over the control socket and --status-json.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "daemon/rt/realtime_setup.hpp"
+#include "daemon/status.hpp"
+
+namespace stiction::daemon {
+
+struct LoopIdentity {
+  std::string name, backend, description;
+};
+
+[[nodiscard]] nlohmann::json to_json(const LatencySummary& s);
+[[nodiscard]] nlohmann::json to_json(const control::IndexSnapshot& ix);
+[[nodiscard]] nlohmann::json to_json(const LoopIdentity& id, const LoopStatus& s);
+
+struct DaemonIdentity {
+  double period_s = 0;
+  double sim_speed = 1;
+  std::int64_t now_ns = 0;
+  rt::RealtimeOptions realtime;
+  rt::RealtimeReport report;
+};
+
+[[nodiscard]] nlohmann::json to_json(const DaemonIdentity& d, const EngineStatus& e);
+
+}  // namespace stiction::daemon
