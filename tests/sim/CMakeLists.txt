@@ -1,1 +1,11 @@
-# sim tests
+# sim tests: valve physics, signature, process, noise, plant, convergence.
+stiction_test(sim_test
+  SOURCES
+    convergence_test.cpp
+    karnopp_valve_test.cpp
+    lti_process_test.cpp
+    measurement_noise_test.cpp
+    plant_test.cpp
+    valve_signature_test.cpp
+  LIBS stiction::plant stiction::control
+  LABELS sim)
