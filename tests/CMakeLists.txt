@@ -13,7 +13,11 @@ function(stiction_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} stiction_alloc_counter GTest::gtest_main)
   stiction_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests splits property values on every ';', so a label list
+  # cannot survive it: join the labels into one ("unit-control"). `ctest -L`
+  # takes a regular expression, so `-L control` and `-L unit` both still select.
+  string(JOIN "-" label ${T_LABELS})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(control)

@@ -1,5 +1,6 @@
 // stictiond: the stiction-compensating controller daemon.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 
 #include "daemon/daemon.hpp"
@@ -53,6 +54,9 @@ int main(int argc, char** argv) {
     daemon::print_daemon_config(config, std::cout);
     return 0;
   }
+  // Log lines go to stderr with write(2): a closed pipe must be an error
+  // return, not a SIGPIPE that kills the controller.
+  std::signal(SIGPIPE, SIG_IGN);
   daemon::Daemon d(std::move(config), run);
   return d.run();
 }
