@@ -35,6 +35,13 @@ struct UsageError {
   std::string text;
 };
 
+// 55 -> "55", 55.5 -> "55.5", as the operator would write it.
+std::string shown(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 int fail(int code, const std::string& text) {
   std::cerr << "stictionctl: " << text << "\n";
   return code;
@@ -181,7 +188,7 @@ int main(int argc, char** argv) {
     if (sp->parsed()) {
       const double v = parse_number(o.value, "VALUE");
       return run_command(o, {{"cmd", "sp"}, {"loop", o.loop}, {"value", v}},
-                         o.loop + ": set point " + o.value + " %");
+                         o.loop + ": set point " + shown(v) + " %");
     }
     if (mode->parsed())
       return run_command(o, {{"cmd", "mode"}, {"loop", o.loop}, {"mode", o.mode}},
@@ -189,7 +196,7 @@ int main(int argc, char** argv) {
     if (manual->parsed()) {
       const double v = parse_number(o.value, "OP");
       return run_command(o, {{"cmd", "manual_op"}, {"loop", o.loop}, {"value", v}},
-                         o.loop + ": output " + o.value + " %");
+                         o.loop + ": output " + shown(v) + " %");
     }
     if (reset->parsed())
       return run_command(o, {{"cmd", "reset_indexes"}, {"loop", o.loop}},

@@ -126,8 +126,9 @@ TEST_F(StictionctlTest, SetPointModeManualReset) {
   r = run_ctl({"-s", socket(), "mode", "fv101", "proposed+cr"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "fv101: mode proposed+cr\n");
-  r = run_ctl({"-s", socket(), "manual", "fv101", "-2"});
+  r = run_ctl({"-s", socket(), "manual", "fv101", "-2%"});
   EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "fv101: output -2 %\n");
   r = run_ctl({"-s", socket(), "reset", "fv101"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "fv101: indexes reset\n");
