@@ -42,3 +42,6 @@ if(STICTION_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install rules and the Debian package (cpack -G DEB).
+include(cmake/StictionPackaging.cmake)

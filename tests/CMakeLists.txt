@@ -7,6 +7,11 @@ add_library(stiction_alloc_counter STATIC support/allocation_counter.cpp)
 target_include_directories(stiction_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 stiction_warnings(stiction_alloc_counter)
 
+# Starting the project's programs from tests.
+add_library(stiction_subprocess STATIC support/subprocess.cpp)
+target_include_directories(stiction_subprocess PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+stiction_warnings(stiction_subprocess)
+
 # stiction_test(NAME SOURCES src... LIBS lib... [LABELS l...])
 function(stiction_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})

@@ -36,9 +36,8 @@ Status SimBackend::read(std::int64_t now_ns, Input& in) noexcept {
   ++faults_;
   switch (p_.fault.kind) {
     case SimFault::Kind::kNan:
-      in.pv = NAN;
-      in.quality = Quality::kBad;
-      return Status::kInvalid;
+      in.pv = NAN;  // delivered as a good sample: the daemon's own check must catch it
+      return Status::kOk;
     case SimFault::Kind::kOutOfRange:
       in.pv = 250.0;       // a transmitter railed far past its span
       return Status::kOk;  // the loop's PV range check must catch it

@@ -45,6 +45,7 @@ class SimBackend final : public Backend {
   [[nodiscard]] std::span<const Counter> counters() const noexcept override;
 
   [[nodiscard]] const sim::Plant& plant() const noexcept { return *plant_; }
+  [[nodiscard]] const SimBackendParams& params() const noexcept { return p_; }
 
  private:
   [[nodiscard]] bool fault_active() const noexcept;

@@ -8,7 +8,10 @@ namespace stiction::config {
 
 std::string format_real(double v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  // Whole numbers as such ("100000", not the shortest "1e+05"): people read these.
+  const bool whole = std::isfinite(v) && v == std::trunc(v) && std::fabs(v) < 1e15;
+  const auto r = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 0)
+                       : std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 

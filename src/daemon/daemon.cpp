@@ -4,8 +4,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "daemon/ctl/protocol.hpp"
@@ -213,6 +215,11 @@ int Daemon::run() {
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGHUP);
+  // Test hook (never in production units): SIGUSR1 stalls the scan thread, as
+  // a hung backend would, so tests can watch the watchdog withhold its pings.
+  const char* hooks = std::getenv("STICTIOND_TEST_HOOKS");
+  const bool test_hooks = hooks != nullptr && std::string_view(hooks) == "1";
+  if (test_hooks) sigaddset(&signals, SIGUSR1);
   if (pthread_sigmask(SIG_BLOCK, &signals, nullptr) != 0) {
     writer_.log(LogLevel::kError, "pthread_sigmask failed");
     return 1;
@@ -293,6 +300,11 @@ int Daemon::run() {
     if (sig == SIGHUP) {
       writer_.log(LogLevel::kInfo, "SIGHUP: reloading %s", config_.path.c_str());
       reload();
+    } else if (sig == SIGUSR1) {
+      const char* ms = std::getenv("STICTIOND_TEST_STALL_MS");
+      const long stall_ms = ms ? std::strtol(ms, nullptr, 10) : 1500;
+      writer_.log(LogLevel::kWarning, "test hook: stalling the scan thread for %ld ms", stall_ms);
+      engine_->stall().request(stall_ms * 1'000'000);
     } else if (sig == SIGTERM || sig == SIGINT) {
       writer_.log(LogLevel::kInfo, "%s: finishing the scan, writing shutdown OPs",
                   sig == SIGTERM ? "SIGTERM" : "SIGINT");

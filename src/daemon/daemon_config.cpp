@@ -206,10 +206,12 @@ DaemonConfig load_daemon_config(const std::string& path) {
                         "a [loop." + name + "] section for this block to belong to"});
       continue;
     }
+    const std::vector<std::string_view> backend_blocks =
+        it->backend ? it->backend->blocks() : std::vector<std::string_view>{};
     if (const auto* b = config::control_block(block)) {
       config::apply_section(*b, path, s, it->params, errors);
-    } else if (it->backend && std::find(it->backend->blocks().begin(), it->backend->blocks().end(),
-                                        block) != it->backend->blocks().end()) {
+    } else if (std::find(backend_blocks.begin(), backend_blocks.end(), block) !=
+               backend_blocks.end()) {
       it->backend->apply(block, file, s, errors);
     } else {
       errors.push_back({path, s.line, s.name, "", "",

@@ -7,6 +7,14 @@
 
 namespace stiction::daemon {
 
+namespace {
+void copy_counters(const hal::Backend& b, LoopStatus& s) noexcept {
+  const auto counters = b.counters();
+  s.counter_count = static_cast<std::uint32_t>(std::min(counters.size(), kMaxCounters));
+  for (std::size_t i = 0; i < s.counter_count; ++i) s.counters[i] = counters[i];
+}
+}  // namespace
+
 LatencySummary summarize(const rt::LatencyStats& s) noexcept {
   return LatencySummary{s.count(), s.min(), s.mean(), s.percentile(50), s.percentile(99), s.max()};
 }
@@ -125,6 +133,12 @@ void LoopRuntime::shutdown(std::int64_t now_ns, rt::LogQueue& log) noexcept {
             to_string(ws).data());
   backend_->close();
   open_ = false;
+  LoopStatus s;
+  if (status_.read_into(s)) {
+    s.op = op;  // what the valve was left at
+    copy_counters(*backend_, s);
+    status_.publish(s);
+  }
 }
 
 void LoopRuntime::publish(const control::LoopOutput& out, const hal::Input& in) noexcept {
@@ -156,9 +170,7 @@ void LoopRuntime::publish(const control::LoopOutput& out, const hal::Input& in) 
   s.write_errors = write_errors_;
   s.commands = commands_;
   s.pv_to_op = pv_to_op_summary_;
-  const auto counters = backend_->counters();
-  s.counter_count = static_cast<std::uint32_t>(std::min(counters.size(), kMaxCounters));
-  for (std::size_t i = 0; i < s.counter_count; ++i) s.counters[i] = counters[i];
+  copy_counters(*backend_, s);
   status_.publish(s);
 }
 

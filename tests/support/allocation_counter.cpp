@@ -43,7 +43,9 @@ extern "C" void* realloc(void* p, std::size_t n) {
   note();
   return __libc_realloc(p, n);
 }
-extern "C" void free(void* p) { __libc_free(p); }
+extern "C" void free(void* p) {
+  __libc_free(p);
+}
 #define STICTION_RAW_ALLOC(n) __libc_malloc(n)
 #define STICTION_RAW_ALIGNED(a, n) __libc_memalign(a, n)
 #define STICTION_RAW_FREE(p) __libc_free(p)
@@ -77,14 +79,30 @@ void* operator new[](std::size_t n, std::align_val_t a) {
   note();
   return checked(STICTION_RAW_ALIGNED(static_cast<std::size_t>(a), n ? n : 1));
 }
-void operator delete(void* p) noexcept { STICTION_RAW_FREE(p); }
-void operator delete[](void* p) noexcept { STICTION_RAW_FREE(p); }
-void operator delete(void* p, std::size_t) noexcept { STICTION_RAW_FREE(p); }
-void operator delete[](void* p, std::size_t) noexcept { STICTION_RAW_FREE(p); }
-void operator delete(void* p, std::align_val_t) noexcept { STICTION_RAW_FREE(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { STICTION_RAW_FREE(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { STICTION_RAW_FREE(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { STICTION_RAW_FREE(p); }
+void operator delete(void* p) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete[](void* p) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  STICTION_RAW_FREE(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  STICTION_RAW_FREE(p);
+}
 
 namespace stiction::test {
 
@@ -92,8 +110,14 @@ AllocationScope::AllocationScope() noexcept {
   g_count = 0;
   g_counting = true;
 }
-AllocationScope::~AllocationScope() { g_counting = false; }
-std::int64_t AllocationScope::count() const noexcept { return g_count; }
-bool counts_malloc() noexcept { return STICTION_HOOK_MALLOC != 0; }
+AllocationScope::~AllocationScope() {
+  g_counting = false;
+}
+std::int64_t AllocationScope::count() const noexcept {
+  return g_count;
+}
+bool counts_malloc() noexcept {
+  return STICTION_HOOK_MALLOC != 0;
+}
 
 }  // namespace stiction::test
