@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "config/overrides.hpp"
 #include "config/plant_keys.hpp"
 #include "control/loop.hpp"
 #include "sim/valve_signature.hpp"
@@ -68,15 +69,9 @@ struct Experiment {
   std::vector<Experiment> bases;   ///< kind = table3: the loaded base experiments
 };
 
-/// A "section.key=value" given on the command line.
-struct Override {
-  std::string section;
-  std::string key;
-  std::string value;
-};
-
-/// Parse "section.key=value"; throws std::invalid_argument with what was expected.
-[[nodiscard]] Override parse_override(const std::string& text);
+/// --set section.key=value, applied after the file (config/overrides.hpp).
+using config::Override;
+using config::parse_override;
 
 /// Load and validate an experiment file (and a table3's bases, relative to its
 /// folder). Overrides apply after the file, to it and to every base, as if they

@@ -332,52 +332,19 @@ void apply(const IniFile& file, const IniSection& s, Experiment& e, ConfigErrors
   errors.push_back(ConfigError{file.path, s.line, s.name, "", "", "a section among " + known});
 }
 
-IniFile overrides_as_file(const std::vector<Override>& overrides) {
-  IniFile f;
-  f.path = "--set";
-  int n = 0;
-  for (const Override& o : overrides) {
-    ++n;
-    IniSection* s = nullptr;
-    for (IniSection& c : f.sections)
-      if (c.name == o.section) s = &c;
-    if (!s) {
-      f.sections.push_back(IniSection{o.section, n, {}});
-      s = &f.sections.back();
-    }
-    if (const config::IniEntry* prior = s->find(o.key)) {
-      f.errors.push_back(
-          ConfigError{f.path, n, o.section, o.key, o.value,
-                      "each key once (first as --set " + std::to_string(prior->line) + ")"});
-      continue;
-    }
-    s->entries.push_back(config::IniEntry{o.key, o.value, n});
-  }
-  return f;
-}
-
 void check_schedules(const Experiment& e, const IniFile& file, ConfigErrors& errors) {
-  const auto where = [&](const char* key) {
-    const IniSection* s = file.find("experiment");
-    const config::IniEntry* entry = s ? s->find(key) : nullptr;
-    return std::pair<int, std::string>{entry ? entry->line : (s ? s->line : 0),
-                                       entry ? entry->value : "(default)"};
-  };
   const double end = e.spec.duration;
-  for (const Window& w : e.spec.windows)
-    if (w.end > end + 1e-9) {
-      auto [line, value] = where("windows");
-      errors.push_back({file.path, line, "experiment", "windows", value,
-                        "windows that end by the duration (" + config::format_real(end) + " s)"});
-      break;
-    }
+  if (std::any_of(e.spec.windows.begin(), e.spec.windows.end(),
+                  [&](const Window& w) { return w.end > end + 1e-9; }))
+    errors.push_back(
+        config::error_at(file, "experiment", "windows",
+                         "windows that end by the duration (" + config::format_real(end) + " s)"));
   const bool has_star = std::any_of(e.spec.modes.begin(), e.spec.modes.end(),
                                     [](const TimedMode& m) { return m.variant; });
-  if (has_star != !e.spec.variants.empty()) {
-    auto [line, value] = where("variants");
-    errors.push_back({file.path, line, "experiment", "variants", value,
-                      "variants exactly when modes uses * (and * only with variants)"});
-  }
+  if (has_star != !e.spec.variants.empty())
+    errors.push_back(
+        config::error_at(file, "experiment", "variants",
+                         "variants exactly when modes uses * (and * only with variants)"));
 }
 
 Experiment load_one(const std::string& path, const IniFile& overrides, ConfigErrors& errors,
@@ -390,12 +357,9 @@ void load_bases(Experiment& e, const IniFile& file, const IniFile& overrides, Co
     const std::string p = (dir / b).string();
     if (depth > 0) break;
     Experiment base = load_one(p, overrides, errors, depth + 1);
-    if (base.spec.kind != Kind::kTimeseries) {
-      const IniSection* s = file.find("sweep");
-      const config::IniEntry* entry = s ? s->find("bases") : nullptr;
-      errors.push_back({file.path, entry ? entry->line : 0, "sweep", "bases", b,
-                        "timeseries experiments as bases"});
-    }
+    if (base.spec.kind != Kind::kTimeseries)
+      errors.push_back(config::error_at(file, "sweep", "bases",
+                                        "timeseries experiments as bases (" + b + " is not)"));
     e.bases.push_back(std::move(base));
   }
 }
@@ -425,41 +389,30 @@ Experiment load_one(const std::string& path, const IniFile& overrides, ConfigErr
   if (!file.find("experiment"))
     errors.push_back(ConfigError{path, 1, "experiment", "", "", "an [experiment] section"});
 
-  // Resolved parameters, checked as a whole, errors at the offending key's line.
+  // Resolved parameters, checked as a whole, errors at the offending key's line
+  // (in the file, or in --set).
+  const IniFile located = config::merge_overlay(file, overrides);
   e.loop.ts = e.spec.ts;
   const auto section_of = [](std::string_view block) { return std::string(block); };
-  config::check_loop_params(e.loop, file, section_of, errors);
-  if (auto p = config::check_plant(e.plant_spec, e.spec.ts, file, section_of, errors)) e.plant = *p;
+  config::check_loop_params(e.loop, located, section_of, errors);
+  if (auto p = config::check_plant(e.plant_spec, e.spec.ts, located, section_of, errors))
+    e.plant = *p;
   e.signature.valve = e.plant.valve;
   e.signature.ts = e.spec.ts;
   if (e.spec.kind == Kind::kSignature) {
-    if (const control::ParamIssue issue = e.signature.validate()) {
-      const IniSection* s = file.find("signature");
-      const config::IniEntry* entry = s ? s->find(issue.key) : nullptr;
-      errors.push_back({path, entry ? entry->line : 0, "signature", issue.key,
-                        entry ? entry->value : "(default)", issue.what});
-    }
+    if (const control::ParamIssue issue = e.signature.validate())
+      errors.push_back(config::error_at(located, "signature", issue.key, issue.what));
   }
-  check_schedules(e, file, errors);
+  check_schedules(e, located, errors);
   if (e.spec.kind == Kind::kTable3) load_bases(e, file, overrides, errors, depth);
   return e;
 }
 
 }  // namespace
 
-Override parse_override(const std::string& text) {
-  const auto eq = text.find('=');
-  const auto dot = text.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
-    throw std::invalid_argument("--set \"" + text +
-                                "\": expected section.key=value, e.g. valve.j=5");
-  return Override{trim(text.substr(0, dot)), trim(text.substr(dot + 1, eq - dot - 1)),
-                  trim(text.substr(eq + 1))};
-}
-
 Experiment load_experiment(const std::string& path, const std::vector<Override>& overrides) {
   ConfigErrors errors;
-  const IniFile o = overrides_as_file(overrides);
+  const IniFile o = config::overrides_as_file(overrides);
   errors.insert(errors.end(), o.errors.begin(), o.errors.end());
   Experiment e = load_one(path, o, errors, 0);
   if (!errors.empty()) throw config::ConfigException(std::move(errors));

@@ -5,6 +5,7 @@ add_library(stiction_config
   config_error.cpp
   control_keys.cpp
   ini_file.cpp
+  overrides.cpp
   plant_keys.cpp
   schema.cpp)
 target_include_directories(stiction_config PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -24,12 +24,7 @@ void check_loop_params(const control::LoopParams& p, const IniFile& file, Sectio
                        ConfigErrors& errors) {
   const control::ParamError e = control::validate(p);
   if (!e) return;
-  const std::string section = section_of(e.block);
-  const IniSection* s = file.find(section);
-  const IniEntry* entry = s ? s->find(e.key) : nullptr;
-  errors.push_back(ConfigError{file.path, entry ? entry->line : (s ? s->line : 0), section,
-                               std::string(e.key), entry ? entry->value : "(default)",
-                               std::string(e.what)});
+  errors.push_back(error_at(file, section_of(e.block), e.key, std::string(e.what)));
 }
 
 }  // namespace stiction::config

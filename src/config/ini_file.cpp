@@ -2,6 +2,7 @@
 
 #include <ini.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -131,7 +132,7 @@ int handler(void* user, const char* section, const char* name, const char* value
             "each key once per section (first at line " + std::to_string(prior->line) + ")");
     return 1;
   }
-  s->entries.push_back(IniEntry{name, value ? value : "", p.line});
+  s->entries.push_back(IniEntry{name, value ? value : "", p.line, {}});
   return 1;
 }
 
@@ -173,6 +174,39 @@ IniFile read_ini(const std::string& path) {
     return f;
   }
   return parse_ini(path, text);
+}
+
+ConfigError error_at(const IniFile& file, const std::string& section, std::string_view key,
+                     std::string expected) {
+  const IniSection* s = file.find(section);
+  const IniEntry* e = s ? s->find(key) : nullptr;
+  return ConfigError{source_of(file, e), e ? e->line : (s ? s->line : 0), section,
+                     std::string(key),   e ? e->value : "(default)",      std::move(expected)};
+}
+
+IniFile merge_overlay(const IniFile& file, const IniFile& overlay) {
+  IniFile merged = file;
+  for (const IniSection& o : overlay.sections) {
+    IniSection* s = nullptr;
+    for (IniSection& c : merged.sections)
+      if (c.name == o.name) s = &c;
+    if (!s) {
+      merged.sections.push_back(IniSection{o.name, 0, {}});
+      s = &merged.sections.back();
+    }
+    for (const IniEntry& e : o.entries) {
+      IniEntry entry = e;
+      entry.source = overlay.path;
+      auto it = std::find_if(s->entries.begin(), s->entries.end(),
+                             [&](const IniEntry& x) { return x.key == e.key; });
+      if (it == s->entries.end()) {
+        s->entries.push_back(entry);
+      } else {
+        *it = entry;
+      }
+    }
+  }
+  return merged;
 }
 
 }  // namespace stiction::config

@@ -12,6 +12,7 @@ struct IniEntry {
   std::string key;
   std::string value;
   int line = 0;
+  std::string source;  ///< where it came from, if not the IniFile's path (e.g. "--set")
 };
 
 struct IniSection {
@@ -46,5 +47,20 @@ inline constexpr std::size_t kMaxFileSize = 1 << 20;
 
 /// Read and parse a file. A missing or unreadable file is an error at line 0.
 [[nodiscard]] IniFile read_ini(const std::string& path);
+
+/// `file` with the entries of `overlay` (e.g. --set overrides) taking the place
+/// of the file's: what a key's effective value is, and where it came from, for
+/// errors found after both were applied.
+[[nodiscard]] IniFile merge_overlay(const IniFile& file, const IniFile& overlay);
+
+/// An error about `key` in `section`: at the line (and in the file, or --set)
+/// that set it, or at the section's header with the value "(default)".
+[[nodiscard]] ConfigError error_at(const IniFile& file, const std::string& section,
+                                   std::string_view key, std::string expected);
+
+/// The file an entry of `file` came from.
+[[nodiscard]] inline const std::string& source_of(const IniFile& file, const IniEntry* e) {
+  return e && !e->source.empty() ? e->source : file.path;
+}
 
 }  // namespace stiction::config

@@ -202,11 +202,8 @@ std::string_view plant_block_of_key(std::string_view key) {
 
 void report_plant_issue(const IniFile& file, const std::string& section, std::string_view key,
                         std::string_view what, ConfigErrors& errors) {
-  const std::string k = key == "ts" ? "step" : std::string(key);
-  const IniSection* s = file.find(section);
-  const IniEntry* entry = s ? s->find(k) : nullptr;
-  errors.push_back(ConfigError{file.path, entry ? entry->line : (s ? s->line : 0), section, k,
-                               entry ? entry->value : "(default)", std::string(what)});
+  // "ts": the scan period against the plant step, reported at the step.
+  errors.push_back(error_at(file, section, key == "ts" ? "step" : key, std::string(what)));
 }
 
 }  // namespace detail

@@ -146,9 +146,55 @@ std::string allowed_blocks(const LoopConfig& loop) {
   return s;
 }
 
+// The loop a section "loop.NAME" or "loop.NAME.block" names, if it exists.
+LoopConfig* loop_of_section(DaemonConfig& c, const std::string& section) {
+  if (section.rfind("loop.", 0) != 0) return nullptr;
+  const auto dot = section.find('.', 5);
+  const std::string name =
+      section.substr(5, dot == std::string::npos ? std::string::npos : dot - 5);
+  for (LoopConfig& l : c.loops)
+    if (l.name == name) return &l;
+  return nullptr;
+}
+
+// A [loop.NAME.<block>] section: a control block or one of the backend's.
+void apply_block_section(DaemonConfig& c, const IniFile& file, const IniSection& s,
+                         config::Apply how, ConfigErrors& errors) {
+  const std::string& path = file.path;
+  if (s.name == "daemon") return;
+  if (s.name.rfind("loop.", 0) != 0) {
+    errors.push_back({path, s.line, s.name, "", "",
+                      "a section among [daemon], [loop.NAME], [loop.NAME.<block>]"});
+    return;
+  }
+  const auto dot = s.name.find('.', 5);
+  if (dot == std::string::npos) return;  // the loop itself
+  const std::string name = s.name.substr(5, dot - 5);
+  const std::string block = s.name.substr(dot + 1);
+  LoopConfig* loop = loop_of_section(c, s.name);
+  if (loop == nullptr) {
+    errors.push_back({path, s.line, s.name, "", "",
+                      "a [loop." + name + "] section for this block to belong to"});
+    return;
+  }
+  const std::vector<std::string_view> backend_blocks =
+      loop->backend ? loop->backend->blocks() : std::vector<std::string_view>{};
+  if (const auto* b = config::control_block(block)) {
+    config::apply_section(*b, path, s, loop->params, errors, how);
+  } else if (std::find(backend_blocks.begin(), backend_blocks.end(), block) !=
+             backend_blocks.end()) {
+    loop->backend->apply(block, file, s, errors);
+  } else {
+    errors.push_back({path, s.line, s.name, "", "",
+                      "a block of [loop." + name + "] with backend " + loop->settings.backend +
+                          ": " + allowed_blocks(*loop)});
+  }
+}
+
 }  // namespace
 
-DaemonConfig load_daemon_config(const std::string& path) {
+DaemonConfig load_daemon_config(const std::string& path,
+                                const std::vector<config::Override>& overrides) {
   DaemonConfig c;
   c.path = path;
   config::apply_defaults(daemon_keys(), c.daemon);
@@ -187,54 +233,41 @@ DaemonConfig load_daemon_config(const std::string& path) {
                                             : "at least one [loop.NAME] section"});
 
   // Pass 2: every other section belongs to a loop's block, or is unknown.
-  for (const IniSection& s : file.sections) {
-    if (s.name == "daemon") continue;
-    if (s.name.rfind("loop.", 0) != 0) {
-      errors.push_back({path, s.line, s.name, "", "",
-                        "a section among [daemon], [loop.NAME], "
-                        "[loop.NAME.<block>]"});
-      continue;
-    }
-    const auto dot = s.name.find('.', 5);
-    if (dot == std::string::npos) continue;  // the loop itself
-    const std::string name = s.name.substr(5, dot - 5);
-    const std::string block = s.name.substr(dot + 1);
-    const auto it = std::find_if(c.loops.begin(), c.loops.end(),
-                                 [&](const LoopConfig& l) { return l.name == name; });
-    if (it == c.loops.end()) {
-      errors.push_back({path, s.line, s.name, "", "",
-                        "a [loop." + name + "] section for this block to belong to"});
-      continue;
-    }
-    const std::vector<std::string_view> backend_blocks =
-        it->backend ? it->backend->blocks() : std::vector<std::string_view>{};
-    if (const auto* b = config::control_block(block)) {
-      config::apply_section(*b, path, s, it->params, errors);
-    } else if (std::find(backend_blocks.begin(), backend_blocks.end(), block) !=
-               backend_blocks.end()) {
-      it->backend->apply(block, file, s, errors);
+  for (const IniSection& s : file.sections)
+    apply_block_section(c, file, s, config::Apply::kAll, errors);
+
+  // Overrides, as an overlay of the file.
+  const IniFile set = config::overrides_as_file(overrides);
+  errors.insert(errors.end(), set.errors.begin(), set.errors.end());
+  for (const IniSection& s : set.sections) {
+    if (s.name == "daemon") {
+      config::apply_section(daemon_keys(), set.path, s, c.daemon, errors, config::Apply::kOverlay);
+    } else if (LoopConfig* loop = loop_of_section(c, s.name);
+               loop && s.name == "loop." + loop->name) {
+      if (s.find("backend")) {
+        errors.push_back({set.path, s.find("backend")->line, s.name, "backend",
+                          s.find("backend")->value,
+                          "the backend set in the file (not with --set)"});
+        continue;
+      }
+      config::apply_section(loop_keys(), set.path, s, loop->settings, errors,
+                            config::Apply::kOverlay);
     } else {
-      errors.push_back({path, s.line, s.name, "", "",
-                        "a block of [loop." + name + "] with backend " + it->settings.backend +
-                            ": " + allowed_blocks(*it)});
+      apply_block_section(c, set, s, config::Apply::kOverlay, errors);
     }
   }
 
-  // Cross-checks, at the offending key's line.
+  // Cross-checks, at the line of the offending key, in the file or in --set.
+  const IniFile located = config::merge_overlay(file, set);
   for (LoopConfig& loop : c.loops) {
     const std::string prefix = "loop." + loop.name;
     loop.params.ts = c.daemon.period;
     config::check_loop_params(
-        loop.params, file, [&](std::string_view b) { return prefix + "." + std::string(b); },
+        loop.params, located, [&](std::string_view b) { return prefix + "." + std::string(b); },
         errors);
-    if (!(loop.settings.pv_min < loop.settings.pv_max)) {
-      const IniSection* s = file.find(prefix);
-      const config::IniEntry* e = s ? s->find("pv_max") : nullptr;
-      errors.push_back({path, e ? e->line : loop.line, prefix, "pv_max",
-                        e ? e->value : config::format_real(loop.settings.pv_max),
-                        "pv_max above pv_min"});
-    }
-    if (loop.backend) loop.backend->check(c.daemon.period, file, prefix, errors);
+    if (!(loop.settings.pv_min < loop.settings.pv_max))
+      errors.push_back(config::error_at(located, prefix, "pv_max", "pv_max above pv_min"));
+    if (loop.backend) loop.backend->check(c.daemon.period, located, prefix, errors);
   }
   if (!errors.empty()) throw config::ConfigException(std::move(errors));
   return c;

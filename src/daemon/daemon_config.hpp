@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config/ini_file.hpp"
+#include "config/overrides.hpp"
 #include "config/schema.hpp"
 #include "control/loop.hpp"
 #include "control/mode.hpp"
@@ -58,9 +59,12 @@ struct DaemonConfig {
   std::vector<LoopConfig> loops;
 };
 
-/// Read, bind and check a configuration file. Throws config::ConfigException
-/// listing every problem (file:line, section, key, value, expectation).
-[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path);
+/// Read, bind and check a configuration file, then apply `overrides`
+/// (--set loop.fv101.mode=pi ...) as if written in it. Throws
+/// config::ConfigException listing every problem (file:line, section, key,
+/// value, expectation).
+[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path,
+                                              const std::vector<config::Override>& overrides = {});
 
 /// The configuration as stictiond uses it, every key with its effective value
 /// and, as a comment, its type, range, default and whether SIGHUP applies it.

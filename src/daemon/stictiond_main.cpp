@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
                  "sim backends only: plant time runs N times faster than the wall clock")
       ->check(CLI::Range(0.01, 1000.0));
   app.add_option("--socket", run.socket, "control socket path (overrides [daemon] socket)");
+  std::vector<std::string> sets;
+  app.add_option("--set", sets,
+                 "override a key, section.key=value (repeatable), e.g. loop.fv101.mode=pi or "
+                 "loop.fv101.pi.kc=2");
   CLI11_PARSE(app, argc, argv);
 
   if (reference) {
@@ -39,11 +43,16 @@ int main(int argc, char** argv) {
   const std::string path = check_path.empty() ? config_path : check_path;
   daemon::DaemonConfig config;
   try {
-    config = daemon::load_daemon_config(path);
+    std::vector<config::Override> overrides;
+    for (const std::string& s : sets) overrides.push_back(config::parse_override(s));
+    config = daemon::load_daemon_config(path, overrides);
   } catch (const config::ConfigException& e) {
     std::cerr << e.what() << "\n";
     std::cerr << "stictiond: " << e.errors().size() << " problem(s) in " << path
               << "; not starting\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "stictiond: " << e.what() << "\n";
     return 2;
   }
   if (!check_path.empty()) {

@@ -137,3 +137,35 @@ TEST(DaemonConfig, LiveParamsKeepRestartOnlyKeys) {
 
 }  // namespace
 }  // namespace stiction::daemon
+
+namespace stiction::daemon {
+namespace {
+
+TEST(DaemonConfig, OverridesApplyAndTheirErrorsPointAtTheirPosition) {
+  const std::string shipped = std::string(STICTION_SOURCE_DIR) + "/config/stictiond.ini";
+  const DaemonConfig c =
+      load_daemon_config(shipped, {config::parse_override("loop.fv101.mode=pi"),
+                                   config::parse_override("loop.fv101.pi.kc = 2.5"),
+                                   config::parse_override("daemon.period=0.05")});
+  EXPECT_EQ(c.loops[0].settings.mode, control::Mode::kPi);
+  EXPECT_EQ(c.loops[0].params.pi.kc, 2.5);
+  EXPECT_EQ(c.loops[0].params.ts, 0.05);
+  try {
+    (void)load_daemon_config(shipped, {config::parse_override("daemon.period=0.3"),
+                                       config::parse_override("loop.fv101.knocker.hk=0.8"),
+                                       config::parse_override("loop.fv101.backend=socketcan")});
+    FAIL() << "expected errors";
+  } catch (const config::ConfigException& e) {
+    ASSERT_EQ(e.errors().size(), 2u) << e.what();
+    EXPECT_EQ(e.errors()[0].message(),
+              "--set:3: [loop.fv101] backend = \"socketcan\": the backend set in the file (not "
+              "with --set)");
+    EXPECT_EQ(e.errors()[1].message(),
+              "--set:2: [loop.fv101.knocker] hk = \"0.8\": hk must be a whole multiple of the "
+              "scan period");
+  }
+  EXPECT_THROW((void)config::parse_override("kc=1"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stiction::daemon

@@ -1,0 +1,50 @@
+#include "config/overrides.hpp"
+
+#include <stdexcept>
+
+namespace stiction::config {
+
+namespace {
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  const auto e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+}  // namespace
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  const auto dot = eq == std::string::npos ? std::string::npos : text.rfind('.', eq);
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq)
+    throw std::invalid_argument("--set \"" + text +
+                                "\": expected section.key=value, e.g. valve.j=5 or "
+                                "loop.fv101.pi.kc=2");
+  return Override{trim(text.substr(0, dot)), trim(text.substr(dot + 1, eq - dot - 1)),
+                  trim(text.substr(eq + 1))};
+}
+
+IniFile overrides_as_file(const std::vector<Override>& overrides) {
+  IniFile f;
+  f.path = "--set";
+  int n = 0;
+  for (const Override& o : overrides) {
+    ++n;
+    IniSection* s = nullptr;
+    for (IniSection& c : f.sections)
+      if (c.name == o.section) s = &c;
+    if (!s) {
+      f.sections.push_back(IniSection{o.section, n, {}});
+      s = &f.sections.back();
+    }
+    if (const IniEntry* prior = s->find(o.key)) {
+      f.errors.push_back(
+          ConfigError{f.path, n, o.section, o.key, o.value,
+                      "each key once (first as --set " + std::to_string(prior->line) + ")"});
+      continue;
+    }
+    s->entries.push_back(IniEntry{o.key, o.value, n, {}});
+  }
+  return f;
+}
+
+}  // namespace stiction::config
