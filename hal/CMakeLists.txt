@@ -4,3 +4,5 @@ target_include_directories(stiction_hal INTERFACE ${PROJECT_SOURCE_DIR})
 add_library(stiction::hal ALIAS stiction_hal)
 
 add_subdirectory(sim)        # in-process Karnopp plant (default backend)
+add_subdirectory(socketcan)  # raw CAN through SocketCAN
+add_subdirectory(analog)     # 4-20 mA through IIO sysfs, NAMUR NE43

@@ -1,0 +1,273 @@
+#include "hal/socketcan/socketcan_backend.hpp"
+
+#include <linux/can/error.h>
+#include <cmath>
+#include <ctime>
+#include <limits>
+
+#include "hal/socketcan/can_error.hpp"
+
+namespace stiction::hal {
+
+using can::Role;
+
+namespace {
+constexpr std::int64_t kNsPerSec = 1'000'000'000;
+
+std::int64_t clock_ns(clockid_t id) noexcept {
+  timespec ts{};
+  if (clock_gettime(id, &ts) != 0) return -1;
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerSec + ts.tv_nsec;
+}
+
+// Mode codes as the mode command carries them: the index into control::kAllModes
+// (manual, pi, pi+knocker, pi+cr, proposed+knocker, proposed+cr).
+constexpr int kModeCodes = 6;
+}  // namespace
+
+SocketcanBackend::SocketcanBackend(SocketcanParams params) : p_(std::move(params)) {
+  for (Role r : can::kAllRoles)
+    if (p_.map[r]) signals_[can::index_of(r)].emplace(*p_.map[r]);
+  for (const can::Frame& f : p_.map.frames())
+    (f.direction == can::Direction::kIn ? in_frames_ : out_frames_).push_back(f);
+}
+
+Status SocketcanBackend::open() {
+  error_.clear();
+  if (const auto issues = p_.map.validate(); !issues.empty()) {
+    error_ = "signal " + std::string(to_string(issues.front().role)) + ": " + issues.front().key +
+             ": " + issues.front().what;
+    return Status::kConfig;
+  }
+  can::CanSocketOptions o;
+  o.interface = p_.interface;
+  for (const can::Frame& f : in_frames_) o.filters.push_back(can::exact_filter(f.id, f.extended));
+  o.error_mask = can::kErrorMask;
+  o.receive_buffer = p_.receive_buffer;
+  std::string why;
+  if (!socket_.open(o, why)) {
+    error_ = "socketcan on " + p_.interface + ": " + why;
+    return Status::kConfig;
+  }
+  open_ = true;
+  have_pv_ = false;
+  pv_ = NAN;
+  pv_stamp_ = 0;
+  pv_invalid_ = false;
+  stale_ = false;
+  position_ = NAN;
+  bus_fault_ = bus_fault_reported_ = false;
+  return Status::kOk;
+}
+
+void SocketcanBackend::close() noexcept {
+  socket_.close();
+  open_ = false;
+}
+
+void SocketcanBackend::handle_error(const can_frame& f) noexcept {
+  ++stats_.error_frames;
+  const can::ErrorClass c = can::classify_error(f);
+  const bool fault = c.bus_off || (p_.error_passive_fault && c.error_passive);
+  if (fault) {
+    if (!bus_fault_) ++stats_.bus_faults;
+    bus_fault_ = true;
+    bus_fault_reported_ = false;
+  } else if (c.recovered()) {
+    bus_fault_ = false;
+  }
+}
+
+void SocketcanBackend::handle(const can::RxFrame& rx, std::int64_t now_ns, std::int64_t offset_ns,
+                              Input& in) noexcept {
+  ++stats_.rx_frames;
+  const can_frame& f = rx.frame;
+  if (rx.bad_size) {
+    ++stats_.rx_malformed;
+    return;
+  }
+  if ((f.can_id & CAN_ERR_FLAG) != 0) return handle_error(f);
+  if ((f.can_id & CAN_RTR_FLAG) != 0) {  // the filters exclude them; checked anyway
+    ++stats_.unexpected;
+    return;
+  }
+  const bool ext = (f.can_id & CAN_EFF_FLAG) != 0;
+  const std::uint32_t id = f.can_id & (ext ? CAN_EFF_MASK : CAN_SFF_MASK);
+  const can::Frame* frame = nullptr;
+  for (const can::Frame& x : in_frames_)
+    if (x.id == id && x.extended == ext) frame = &x;
+  if (frame == nullptr) {
+    ++stats_.unexpected;
+    return;
+  }
+  std::int64_t stamp = now_ns;
+  if (rx.realtime_ns > 0 && offset_ns != 0) {
+    stamp = rx.realtime_ns - offset_ns;
+    if (stamp > now_ns) stamp = now_ns;  // realtime stepped: never in the future
+  } else {
+    ++stats_.no_timestamp;
+  }
+  bool has_pv = false;
+  for (std::uint8_t k = 0; k < frame->count; ++k) has_pv |= frame->roles[k] == Role::kPv;
+  if (f.len != frame->dlc) {
+    ++stats_.rx_malformed;
+    if (has_pv) {
+      new_pv_ = true;
+      pv_invalid_ = true;
+      bad_pv_ = NAN;
+    }
+    return;
+  }
+  const std::span<const std::uint8_t> data(f.data, f.len);
+  for (std::uint8_t k = 0; k < frame->count; ++k) {
+    const Role r = frame->roles[k];
+    const can::Decoded d = signals_[can::index_of(r)]->decode(data);
+    const bool ok = d.status == can::DecodeStatus::kOk;
+    if (!ok) ++stats_.rx_out_of_range;
+    switch (r) {
+      case Role::kPv:
+        new_pv_ = true;
+        if (ok) {
+          ++stats_.pv_frames;
+          have_pv_ = true;
+          pv_ = d.value;
+          pv_stamp_ = stamp;
+          pv_invalid_ = false;
+          if (bus_fault_ && bus_fault_reported_) bus_fault_ = false;  // frames flow again
+        } else {
+          pv_invalid_ = true;
+          bad_pv_ = d.value;
+        }
+        break;
+      case Role::kPosition:
+        position_ = ok ? d.value : std::numeric_limits<double>::quiet_NaN();
+        break;
+      case Role::kSp:
+        if (ok) {
+          in.sp_command = d.value;
+          ++stats_.commands;
+        }
+        break;
+      case Role::kMode: {
+        const double m = d.value;
+        if (ok && m == std::floor(m) && m >= 0 && m < kModeCodes) {
+          in.mode_command = static_cast<int>(m);
+          ++stats_.commands;
+        } else if (ok) {
+          ++stats_.rx_out_of_range;
+        }
+        break;
+      }
+      case Role::kOp:
+      case Role::kState:
+      case Role::kFlags:
+        break;  // outputs: never in an input frame (validated)
+    }
+  }
+}
+
+Status SocketcanBackend::read(std::int64_t now_ns, Input& in) noexcept {
+  if (!open_) return Status::kNotOpen;
+  in.sp_command = NAN;
+  in.mode_command = -1;
+  new_pv_ = false;
+  // Kernel timestamps are CLOCK_REALTIME: the offset to CLOCK_MONOTONIC is
+  // measured once per scan (both clocks are vDSO reads, not syscalls).
+  const std::int64_t real = clock_ns(CLOCK_REALTIME);
+  const std::int64_t mono = clock_ns(CLOCK_MONOTONIC);
+  const std::int64_t offset = real > 0 && mono > 0 ? real - mono : 0;
+
+  bool io_error = false;
+  int budget = p_.rx_budget;
+  bool full = false;
+  while (budget > 0) {
+    const std::size_t want = std::min<std::size_t>(rx_.size(), static_cast<std::size_t>(budget));
+    const can::RxResult r = socket_.receive(std::span(rx_.data(), want));
+    if (r.error != 0) {
+      ++stats_.io_errors;
+      io_error = true;
+      break;
+    }
+    if (r.drops_seen) stats_.kernel_drops = r.drops;
+    for (int i = 0; i < r.count; ++i) handle(rx_[static_cast<std::size_t>(i)], now_ns, offset, in);
+    budget -= r.count;
+    full = r.full;
+    if (!r.full) break;
+  }
+  if (budget <= 0 && full) ++stats_.drain_limit;
+
+  in.position = position_;
+  if (io_error) {
+    in.quality = Quality::kBad;
+    return Status::kIoError;
+  }
+  if (bus_fault_) {
+    bus_fault_reported_ = true;
+    in.quality = Quality::kBad;
+    return Status::kBusFault;
+  }
+  if (pv_invalid_) {
+    in.pv = bad_pv_;
+    in.quality = Quality::kBad;
+    return Status::kInvalid;
+  }
+  if (new_pv_) {
+    stale_ = false;
+    in.pv = pv_;
+    in.stamp_ns = pv_stamp_;
+    in.quality = Quality::kGood;
+    return Status::kOk;
+  }
+  if (!have_pv_ || now_ns - pv_stamp_ > std::llround(p_.pv_timeout * 1e9)) {
+    if (!stale_) ++stats_.pv_timeouts;
+    stale_ = true;
+    in.quality = Quality::kBad;
+    return Status::kStale;
+  }
+  return Status::kNoData;  // the last PV stands (in.pv, in.stamp_ns untouched)
+}
+
+Status SocketcanBackend::write(std::int64_t, const Output& out) noexcept {
+  if (!open_) return Status::kNotOpen;
+  for (const can::Frame& fr : out_frames_) {
+    can_frame f{};
+    f.can_id = fr.extended ? (fr.id | CAN_EFF_FLAG) : fr.id;
+    f.len = fr.dlc;
+    for (std::uint8_t k = 0; k < fr.count; ++k) {
+      const Role r = fr.roles[k];
+      const double v = r == Role::kOp      ? out.op
+                       : r == Role::kState ? static_cast<double>(out.state)
+                                           : static_cast<double>(out.flags);
+      if (signals_[can::index_of(r)]->encode(v, std::span<std::uint8_t, can::kMaxDlc>(f.data)) !=
+          can::EncodeStatus::kOk)
+        ++stats_.tx_clamped;
+    }
+    const can::TxResult t = socket_.send(f);
+    switch (t.status) {
+      case can::TxStatus::kSent:
+        ++stats_.tx_frames;
+        break;
+      case can::TxStatus::kDropped:  // the queue is full: drop, the next scan sends a fresh OP
+        ++stats_.tx_dropped;
+        return Status::kBusFault;
+      case can::TxStatus::kError:
+        ++stats_.io_errors;
+        return Status::kIoError;
+    }
+  }
+  return Status::kOk;
+}
+
+std::span<const Counter> SocketcanBackend::counters() const noexcept {
+  const SocketcanStats& s = stats_;
+  counters_ = {
+      Counter{"rx_frames", s.rx_frames},       Counter{"pv_frames", s.pv_frames},
+      Counter{"rx_malformed", s.rx_malformed}, Counter{"rx_out_of_range", s.rx_out_of_range},
+      Counter{"error_frames", s.error_frames}, Counter{"bus_faults", s.bus_faults},
+      Counter{"kernel_drops", s.kernel_drops}, Counter{"pv_timeouts", s.pv_timeouts},
+      Counter{"tx_frames", s.tx_frames},       Counter{"tx_dropped", s.tx_dropped},
+      Counter{"io_errors", s.io_errors},       Counter{"drain_limit", s.drain_limit}};
+  return counters_;
+}
+
+}  // namespace stiction::hal

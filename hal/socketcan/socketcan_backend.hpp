@@ -1,0 +1,114 @@
+// The `socketcan` backend: the loop's PV, stem position and commands arrive in
+// CAN frames and its OP and status leave in CAN frames, through a raw
+// SocketCAN socket on one interface, with the mapping of a FrameMap.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/backend.hpp"
+#include "hal/socketcan/can_socket.hpp"
+#include "hal/socketcan/frame_map.hpp"
+
+namespace stiction::hal {
+
+/// Everything the backend needs (plain data; the daemon fills it from the config).
+struct SocketcanParams {
+  std::string interface = "can0";  ///< CAN interface to bind, e.g. can0 or vcan0
+  can::FrameMap map;               ///< the loop's signals; precondition: map.validate() is empty
+  /// A PV whose newest valid frame is older than this is stale (kStale), s; (0, 3600].
+  double pv_timeout = 0.5;
+  /// Frames taken from the socket per scan at most, [1, 65536]: a flood is
+  /// drained over several scans instead of stretching one.
+  int rx_budget = 256;
+  int receive_buffer = 0;  ///< SO_RCVBUF, bytes; 0: the system default
+  /// Error-passive is a fault like bus-off (true), or only counted (false).
+  bool error_passive_fault = true;
+};
+
+/// Everything the backend counts (counters() publishes the first twelve).
+struct SocketcanStats {
+  std::uint64_t rx_frames = 0;        ///< messages taken from the socket (error frames too)
+  std::uint64_t pv_frames = 0;        ///< valid PV samples
+  std::uint64_t rx_malformed = 0;     ///< mapped frames of the wrong length, or not one CAN frame
+  std::uint64_t rx_out_of_range = 0;  ///< mapped values outside [min, max] (or not a mode code)
+  std::uint64_t error_frames = 0;     ///< CAN error frames (CAN_ERR_FLAG)
+  std::uint64_t bus_faults = 0;       ///< bus-off / error-passive events
+  std::uint64_t kernel_drops = 0;     ///< SO_RXQ_OVFL: frames the kernel dropped for this socket
+  std::uint64_t pv_timeouts = 0;      ///< transitions to a stale PV
+  std::uint64_t tx_frames = 0;        ///< frames sent
+  std::uint64_t tx_dropped = 0;       ///< sends refused with ENOBUFS / EAGAIN (not retried)
+  std::uint64_t io_errors = 0;        ///< failed syscalls (other than EAGAIN / ENOBUFS)
+  std::uint64_t drain_limit = 0;      ///< scans that stopped at rx_budget with frames queued
+  // not published:
+  std::uint64_t commands = 0;      ///< SP and mode commands accepted
+  std::uint64_t unexpected = 0;    ///< frames past the kernel filter that match nothing
+  std::uint64_t tx_clamped = 0;    ///< output values clamped to their range
+  std::uint64_t no_timestamp = 0;  ///< frames without a kernel timestamp (scan time used)
+};
+
+/// Per scan, read() drains the socket (at most rx_budget frames, never
+/// blocking), decodes every mapped frame in arrival order and returns:
+/// - kBusFault after a bus-off or error-passive error frame, until a valid PV
+///   frame arrives in a later scan (or an error-active / restarted frame);
+/// - kInvalid when the newest PV frame had the wrong length or its value was
+///   out of range (and until a valid one arrives);
+/// - kOk with the newest valid PV, its kernel receive time (converted to
+///   CLOCK_MONOTONIC) in stamp_ns;
+/// - kNoData when no PV frame came this scan but the last is younger than
+///   pv_timeout, kStale once it is older (or none ever came);
+/// - kIoError when a receive failed.
+/// SP and mode command frames set Input::sp_command / mode_command for the
+/// scan they arrive in. write() sends the OP frame, then the other output
+/// frames (state, flags) if mapped. Neither allocates, blocks or throws.
+class SocketcanBackend final : public Backend {
+ public:
+  /// Precondition: params.map.validate() is empty.
+  explicit SocketcanBackend(SocketcanParams params);
+
+  Status open() override;
+  Status read(std::int64_t now_ns, Input& in) noexcept override;
+  Status write(std::int64_t now_ns, const Output& out) noexcept override;
+  void close() noexcept override;
+
+  [[nodiscard]] std::string_view error() const noexcept override { return error_; }
+  [[nodiscard]] std::string_view kind() const noexcept override { return "socketcan"; }
+  [[nodiscard]] std::span<const Counter> counters() const noexcept override;
+
+  [[nodiscard]] const SocketcanStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] const SocketcanParams& params() const noexcept { return p_; }
+  [[nodiscard]] bool bus_fault() const noexcept { return bus_fault_; }
+
+ private:
+  void handle(const can::RxFrame& f, std::int64_t now_ns, std::int64_t offset_ns,
+              Input& in) noexcept;
+  void handle_error(const can_frame& f) noexcept;
+
+  SocketcanParams p_;
+  std::string error_;
+  can::CanSocket socket_;
+  std::array<std::optional<can::Signal>, can::kRoleCount> signals_{};
+  std::vector<can::Frame> in_frames_, out_frames_;
+  std::array<can::RxFrame, can::CanSocket::kBatch> rx_{};
+  bool open_ = false;
+
+  // PV state across scans
+  bool have_pv_ = false;       // a valid PV was ever received
+  double pv_ = NAN;            // newest valid PV
+  std::int64_t pv_stamp_ = 0;  // its CLOCK_MONOTONIC receive time
+  bool pv_invalid_ = false;    // the newest PV frame was unusable
+  double bad_pv_ = NAN;        // what it decoded to (NaN: wrong length)
+  bool stale_ = false;
+  double position_ = NAN;
+  bool bus_fault_ = false;
+  bool bus_fault_reported_ = false;  // read() returned kBusFault for it at least once
+  bool new_pv_ = false;              // a PV frame (valid or not) came this scan
+
+  SocketcanStats stats_;
+  mutable std::array<Counter, 12> counters_{};
+};
+
+}  // namespace stiction::hal

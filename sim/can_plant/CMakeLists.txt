@@ -1,0 +1,10 @@
+# stiction-plant: the virtual CAN plant (sim::Plant behind a socketcan loop's mapping).
+find_package(CLI11 REQUIRED)
+add_library(stiction_can_plant can_plant.cpp)
+target_include_directories(stiction_can_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stiction_can_plant PUBLIC stiction::hal_socketcan stiction::plant stiction::rt)
+stiction_warnings(stiction_can_plant)
+
+add_executable(stiction-plant stiction_plant_main.cpp)
+target_link_libraries(stiction-plant PRIVATE stiction_can_plant stiction::daemon CLI11::CLI11)
+stiction_warnings(stiction-plant)
