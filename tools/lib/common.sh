@@ -1,0 +1,60 @@
+# Shared by tools/test, tools/demo and tools/reproduce: the Debian packages the
+# project needs, installed when missing, and the build.
+# shellcheck shell=bash
+
+STICTION_ROOT=${STICTION_ROOT:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
+
+# Building and running.
+STICTION_BUILD_PACKAGES=(
+  g++ cmake ninja-build pkg-config
+  libeigen3-dev libinih-dev libsystemd-dev nlohmann-json3-dev libcli11-dev
+  googletest libgtest-dev libbenchmark-dev
+  python3 python3-matplotlib python3-numpy
+)
+# Testing: vcan (user-mode Linux, can-utils, python3-can), systemd-analyze,
+# clang-format, the Debian package check.
+STICTION_TEST_PACKAGES=(
+  user-mode-linux kmod iproute2 can-utils python3-can
+  systemd clang-format dpkg-dev file procps
+)
+
+log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+die() { printf 'error: %s\n' "$*" >&2; exit 1; }
+
+# ensure_packages PKG...: install those not yet installed (apt-get, as root).
+ensure_packages() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  ((${#missing[@]})) || return 0
+  log "installing ${missing[*]}"
+  local sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || die "need root (or sudo) to install: ${missing[*]}"
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq ||
+    die "apt-get update failed"
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null || die "apt-get install ${missing[*]} failed"
+}
+
+# configure_and_build DIR [cmake args...] -- [targets...]
+configure_and_build() {
+  local dir=$1; shift
+  local args=() targets=()
+  while (($#)) && [[ $1 != -- ]]; do args+=("$1"); shift; done
+  (($#)) && shift
+  targets=("$@")
+  if [[ ! -f $dir/build.ninja ]]; then
+    cmake -S "$STICTION_ROOT" -B "$dir" -G Ninja "${args[@]}" >/dev/null || die "cmake failed ($dir)"
+  fi
+  ninja -C "$dir" -j "${STICTION_JOBS:-$(nproc)}" "${targets[@]}" >"$dir/build.log" 2>&1 || {
+    tail -40 "$dir/build.log" >&2
+    die "build failed ($dir); see $dir/build.log"
+  }
+}
+
+# Debian's interpreter: it has python3-matplotlib; a pyenv python3 on PATH may not.
+PYTHON=/usr/bin/python3
