@@ -11,25 +11,33 @@ namespace stiction::hal {
 /// Result of a lifecycle or cyclic call. The cyclic calls never throw.
 enum class Status : std::uint8_t {
   kOk,
-  kNoData,     ///< read: nothing new this scan (the last sample is kept and ages)
-  kStale,      ///< read: the newest sample is older than the backend's timeout
-  kInvalid,    ///< read: a sample arrived but is unusable (range, length, NE43 fault)
-  kBusFault,   ///< the bus is off or error-passive
-  kIoError,    ///< a syscall failed
-  kNotOpen,    ///< called outside open()..close()
-  kConfig,     ///< open(): the configuration cannot work on this system
+  kNoData,    ///< read: nothing new this scan (the last sample is kept and ages)
+  kStale,     ///< read: the newest sample is older than the backend's timeout
+  kInvalid,   ///< read: a sample arrived but is unusable (range, length, NE43 fault)
+  kBusFault,  ///< the bus is off or error-passive
+  kIoError,   ///< a syscall failed
+  kNotOpen,   ///< called outside open()..close()
+  kConfig,    ///< open(): the configuration cannot work on this system
 };
 
 [[nodiscard]] constexpr std::string_view to_string(Status s) noexcept {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kNoData: return "no-data";
-    case Status::kStale: return "stale";
-    case Status::kInvalid: return "invalid";
-    case Status::kBusFault: return "bus-fault";
-    case Status::kIoError: return "io-error";
-    case Status::kNotOpen: return "not-open";
-    case Status::kConfig: return "config";
+    case Status::kOk:
+      return "ok";
+    case Status::kNoData:
+      return "no-data";
+    case Status::kStale:
+      return "stale";
+    case Status::kInvalid:
+      return "invalid";
+    case Status::kBusFault:
+      return "bus-fault";
+    case Status::kIoError:
+      return "io-error";
+    case Status::kNotOpen:
+      return "not-open";
+    case Status::kConfig:
+      return "config";
   }
   return "?";
 }
@@ -44,23 +52,23 @@ enum class Quality : std::uint8_t {
 
 /// What read() fills in.
 struct Input {
-  double pv = NAN;             ///< process value, % of span
-  double position = NAN;       ///< valve stem position, % (NaN if the backend has none)
+  double pv = NAN;        ///< process value, % of span
+  double position = NAN;  ///< valve stem position, % (NaN if the backend has none)
   Quality quality = Quality::kBad;
-  std::int64_t stamp_ns = 0;   ///< CLOCK_MONOTONIC time the PV was taken (0: unknown)
+  std::int64_t stamp_ns = 0;  ///< CLOCK_MONOTONIC time the PV was taken (0: unknown)
   // Commands from the field (e.g. a CAN command frame); NaN / -1 = none this scan.
-  double sp_command = NAN;     ///< new set point, %
-  int mode_command = -1;       ///< new mode, as the backend's mode code
+  double sp_command = NAN;  ///< new set point, %
+  int mode_command = -1;    ///< new mode, as the backend's mode code
 };
 
 /// What write() sends out: the OP plus, for backends with a status channel,
 /// the loop's state as plain numbers.
 struct Output {
-  double op = 0;       ///< controller output, %
-  double sp = NAN;     ///< for status frames
+  double op = 0;    ///< controller output, %
+  double sp = NAN;  ///< for status frames
   double pv = NAN;
-  std::uint8_t state = 0;    ///< loop state code (daemon-defined)
-  std::uint16_t flags = 0;   ///< fault bits (daemon-defined)
+  std::uint8_t state = 0;   ///< loop state code (daemon-defined)
+  std::uint16_t flags = 0;  ///< fault bits (daemon-defined)
 };
 
 /// A named counter a backend publishes (frames, errors, drops ...).

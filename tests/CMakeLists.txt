@@ -30,3 +30,11 @@ add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(runner)
 add_subdirectory(daemon)
+
+# The figure tooling on a short experiment set (python3-matplotlib).
+add_test(NAME plot_figures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_figures.sh
+                 $<TARGET_FILE:stiction-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_figures PROPERTIES LABELS "sim-figures" TIMEOUT 300)
+add_subdirectory(hal)
+add_subdirectory(vcan)
