@@ -2,7 +2,8 @@
 find_package(CLI11 REQUIRED)
 add_library(stiction_can_plant can_plant.cpp)
 target_include_directories(stiction_can_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stiction_can_plant PUBLIC stiction::hal_socketcan stiction::plant stiction::rt)
+target_link_libraries(stiction_can_plant PUBLIC stiction::hal_socketcan stiction::plant stiction::config
+                                                stiction::rt)
 stiction_warnings(stiction_can_plant)
 
 add_executable(stiction-plant stiction_plant_main.cpp)

@@ -56,6 +56,13 @@ struct CanPlantCounts {
   double t = 0;  ///< plant time reached, s
 };
 
+/// The plant of a file with [valve], [process], [noise], [plant] sections (the
+/// experiment files' tables; empty path: their defaults), validated for the
+/// scan period; `seed`, if given, replaces [noise] seed. Throws
+/// config::ConfigException with file:line.
+[[nodiscard]] sim::PlantParams load_plant_file(const std::string& path, double period,
+                                               const std::uint64_t* seed = nullptr);
+
 class CanPlant {
  public:
   /// Throws std::invalid_argument if the mapping cannot be served (no PV, or

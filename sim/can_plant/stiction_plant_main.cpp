@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include "can_plant.hpp"
-#include "config/plant_keys.hpp"
 #include "daemon/backends/socketcan_backend_config.hpp"
 #include "daemon/daemon_config.hpp"
 
@@ -16,31 +15,6 @@ namespace {
 canplant::CanPlant* g_plant = nullptr;
 void on_signal(int) {
   if (g_plant != nullptr) g_plant->stop();
-}
-
-// [valve], [process], [noise], [plant] of an experiment-style file.
-sim::PlantParams load_plant(const std::string& path, double period, std::uint64_t* seed) {
-  config::PlantSpec spec;
-  for (const auto& b : config::plant_blocks()) config::apply_defaults(b, spec);
-  config::IniFile file;
-  if (!path.empty()) {
-    file = config::read_ini(path);
-    config::ConfigErrors errors = file.errors;
-    for (const config::IniSection& s : file.sections) {
-      if (const auto* b = config::plant_block(s.name))
-        config::apply_section(*b, path, s, spec, errors);
-      else
-        errors.push_back(
-            {path, s.line, s.name, "", "", "one of [valve], [process], [noise], [plant]"});
-    }
-    if (!errors.empty()) throw config::ConfigException(std::move(errors));
-  }
-  if (seed != nullptr) spec.noise.seed = *seed;
-  config::ConfigErrors errors;
-  auto p = config::check_plant(
-      spec, period, file, [](std::string_view b) { return std::string(b); }, errors);
-  if (!p) throw config::ConfigException(std::move(errors));
-  return *p;
 }
 
 }  // namespace
@@ -104,7 +78,8 @@ int main(int argc, char** argv) {
     if (sc == nullptr) return 2;
     o.bus = sc->params();
     o.period = dc.daemon.period;
-    o.plant = load_plant(plant_path, o.period, seed_opt->count() > 0 ? &seed : nullptr);
+    o.plant =
+        canplant::load_plant_file(plant_path, o.period, seed_opt->count() > 0 ? &seed : nullptr);
   } catch (const config::ConfigException& e) {
     std::cerr << e.what() << "\nstiction-plant: configuration problems; not starting\n";
     return 2;

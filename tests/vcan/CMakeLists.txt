@@ -11,7 +11,7 @@ stiction_test(socketcan_allocation_vcan_test
   LABELS can)
 stiction_test(closed_loop_vcan_test
   SOURCES closed_loop_vcan_test.cpp
-  LIBS stiction::daemon stiction::runner
+  LIBS stiction::daemon stiction::runner stiction_can_plant
   LABELS can)
 foreach(t socketcan_backend_vcan_test socketcan_allocation_vcan_test closed_loop_vcan_test)
   target_compile_definitions(${t} PRIVATE STICTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
