@@ -197,6 +197,9 @@ Status SocketcanBackend::read(std::int64_t now_ns, Input& in) noexcept {
   if (budget <= 0 && full) ++stats_.drain_limit;
 
   in.position = position_;
+  // Only a new sample carries a receive time: the daemon's PV -> OP latency
+  // then measures frames received, not how long an old sample was held.
+  in.stamp_ns = 0;
   if (io_error) {
     in.quality = Quality::kBad;
     return Status::kIoError;
@@ -224,7 +227,7 @@ Status SocketcanBackend::read(std::int64_t now_ns, Input& in) noexcept {
     in.quality = Quality::kBad;
     return Status::kStale;
   }
-  return Status::kNoData;  // the last PV stands (in.pv, in.stamp_ns untouched)
+  return Status::kNoData;  // the last PV stands (in.pv untouched)
 }
 
 Status SocketcanBackend::write(std::int64_t, const Output& out) noexcept {

@@ -59,7 +59,8 @@ struct SocketcanStats {
 /// - kOk with the newest valid PV, its kernel receive time (converted to
 ///   CLOCK_MONOTONIC) in stamp_ns;
 /// - kNoData when no PV frame came this scan but the last is younger than
-///   pv_timeout, kStale once it is older (or none ever came);
+///   pv_timeout (Input::pv keeps it), kStale once it is older (or none ever
+///   came); stamp_ns is 0 on every result but kOk (no new sample);
 /// - kIoError when a receive failed.
 /// SP and mode command frames set Input::sp_command / mode_command for the
 /// scan they arrive in. write() sends the OP frame, then the other output

@@ -123,7 +123,7 @@ TEST_F(SocketcanVcan, NoDataKeepsTheSampleThenStaleAfterTheTimeout) {
   const std::int64_t stamp = in_.stamp_ns;
   EXPECT_EQ(backend_->read(stamp + 400'000'000, in_), Status::kNoData);
   EXPECT_NEAR(in_.pv, 40, 1e-9);
-  EXPECT_EQ(in_.stamp_ns, stamp);
+  EXPECT_EQ(in_.stamp_ns, 0);                                            // no new sample this scan
   EXPECT_EQ(backend_->read(stamp + 500'000'000, in_), Status::kNoData);  // exactly the timeout
   EXPECT_EQ(backend_->read(stamp + 500'000'001, in_), Status::kStale);
   EXPECT_EQ(backend_->read(stamp + 900'000'000, in_), Status::kStale);
