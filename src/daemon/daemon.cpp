@@ -30,9 +30,13 @@ Daemon::Daemon(DaemonConfig config, RunOptions options)
   if (!options_.socket.empty()) config_.daemon.socket = options_.socket;
   identity_.period_s = config_.daemon.period;
   identity_.sim_speed = options_.sim_speed;
-  identity_.realtime = rt::RealtimeOptions{
-      config_.daemon.priority, config_.daemon.lock_memory, config_.daemon.cpu,
-      static_cast<std::size_t>(config_.daemon.prefault_stack), config_.daemon.realtime_required};
+  identity_.realtime =
+      rt::RealtimeOptions{.priority = config_.daemon.priority,
+                          .lock_memory = config_.daemon.lock_memory,
+                          .cpu = config_.daemon.cpu,
+                          .prefault_stack = static_cast<std::size_t>(config_.daemon.prefault_stack),
+                          .required = config_.daemon.realtime_required,
+                          .cpu_dma_latency = config_.daemon.cpu_dma_latency};
 }
 
 Daemon::~Daemon() {

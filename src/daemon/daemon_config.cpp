@@ -46,9 +46,15 @@ Block<DaemonSettings> daemon_block() {
               "prefault_stack", "bytes", config::closed(0, 64 << 20), kRestart,
               "scan-thread stack touched at start",
               [](auto& d) -> auto& { return d.prefault_stack; }),
+          config::integer<D>(
+              "cpu_dma_latency", "us", config::closed(-1, 100000), kRestart,
+              "hold /dev/cpu_dma_latency at this while running (0: no deep CPU "
+              "idle states, as cyclictest does); -1: leave the system's",
+              [](auto& d) -> auto& { return d.cpu_dma_latency; }),
           config::boolean<D>(
               "realtime_required", kRestart,
-              "refuse to start if priority, lock_memory or cpu cannot be applied",
+              "refuse to start if a real-time setting (priority, lock_memory, cpu, "
+              "cpu_dma_latency) cannot be applied",
               [](auto& d) -> auto& { return d.realtime_required; }),
           config::real<D>(
               "status_interval", "s", config::closed(0.1, 3600), kRestart,

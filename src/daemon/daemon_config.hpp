@@ -29,6 +29,7 @@ struct DaemonSettings {
   int cpu = -1;                           ///< pin the scan thread to this CPU; -1: any
   long long prefault_stack = 256 * 1024;  ///< bytes of scan-thread stack touched at start
   bool realtime_required = false;         ///< refuse to start if a real-time step fails
+  int cpu_dma_latency = -1;               ///< hold /dev/cpu_dma_latency (us); -1: leave it
   double status_interval = 1.0;           ///< s between STATUS= updates to systemd
 };
 

@@ -90,7 +90,8 @@ nlohmann::json to_json(const DaemonIdentity& d, const EngineStatus& e) {
            {{"priority", d.report.scheduler.ok ? d.realtime.priority : 0},
             {"priority_requested", d.realtime.priority},
             {"mlockall", d.report.memory_lock.ok},
-            {"cpu", d.report.affinity.ok ? d.realtime.cpu : -1}}}};
+            {"cpu", d.report.affinity.ok ? d.realtime.cpu : -1},
+            {"cpu_dma_latency_us", d.report.dma_latency.ok ? d.realtime.cpu_dma_latency : -1}}}};
 }
 
 }  // namespace stiction::daemon

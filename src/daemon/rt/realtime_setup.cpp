@@ -1,6 +1,7 @@
 #include "daemon/rt/realtime_setup.hpp"
 
 #include <alloca.h>
+#include <fcntl.h>
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
@@ -106,6 +107,25 @@ void set_fifo(int priority, RealtimeStep& step) {
   step.ok = step.error == 0;
 }
 
+// The PM QoS request stays in force while this descriptor is open: held for
+// the life of the process, released by the kernel at exit.
+void hold_dma_latency(int us, RealtimeStep& step) {
+  static int fd = -1;
+  step.value = us;
+  if (fd < 0) fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    step.error = errno;
+    return;
+  }
+  const std::int32_t value = us;
+  const ssize_t n = ::write(fd, &value, sizeof value);
+  if (n != static_cast<ssize_t>(sizeof value)) {
+    step.error = n < 0 ? errno : EIO;
+    return;
+  }
+  step.ok = true;
+}
+
 }  // namespace
 
 const char* RealtimeStep::error_text() const noexcept {
@@ -116,12 +136,13 @@ const char* RealtimeStep::error_text() const noexcept {
 
 bool RealtimeReport::all_ok() const noexcept {
   return affinity.acceptable() && memory_lock.acceptable() && stack.acceptable() &&
-         scheduler.acceptable();
+         scheduler.acceptable() && dma_latency.acceptable();
 }
 
 std::string RealtimeReport::describe() const {
   std::string out;
-  for (const RealtimeStep* s : std::array{&affinity, &memory_lock, &stack, &scheduler}) {
+  for (const RealtimeStep* s :
+       std::array{&affinity, &memory_lock, &stack, &scheduler, &dma_latency}) {
     if (!s->requested) continue;
     if (!out.empty()) out += '\n';
     out += s->name;
@@ -138,11 +159,13 @@ RealtimeReport apply_realtime(const RealtimeOptions& options) {
   r.memory_lock.requested = options.lock_memory;
   r.stack.requested = options.prefault_stack > 0;
   r.scheduler.requested = options.priority != 0;
+  r.dma_latency.requested = options.cpu_dma_latency >= 0;
   // Order: pin first (pages then fault in on the CPU we keep), lock, touch
   // the stack (locked pages stay), and only then outrank everything else.
   if (r.affinity.requested) set_affinity(options.cpu, r.affinity);
   if (r.memory_lock.requested) lock_memory(r.memory_lock);
   if (r.stack.requested) prefault_stack(options.prefault_stack, r.stack);
+  if (r.dma_latency.requested) hold_dma_latency(options.cpu_dma_latency, r.dma_latency);
   if (r.scheduler.requested) set_fifo(options.priority, r.scheduler);
   return r;
 }

@@ -13,6 +13,11 @@ struct RealtimeOptions {
   int cpu = -1;              ///< pin the scan thread to this CPU; -1: any
   std::size_t prefault_stack = 256 * 1024;  ///< bytes of stack to touch now; 0: none
   bool required = false;                    ///< a requested step that fails refuses the start
+  /// Hold /dev/cpu_dma_latency at this many microseconds while the process
+  /// runs (0: no deep CPU idle states, as cyclictest does by default); -1:
+  /// leave the system's setting. Exit latency from deep idle states is most of
+  /// the wake-up latency of an otherwise idle box.
+  int cpu_dma_latency = -1;
 };
 
 /// How one step went.
@@ -35,6 +40,7 @@ struct RealtimeReport {
   RealtimeStep memory_lock{"mlockall"};
   RealtimeStep stack{"prefault_stack"};
   RealtimeStep scheduler{"sched_fifo"};
+  RealtimeStep dma_latency{"cpu_dma_latency"};
   bool required = false;  ///< copied from the options
 
   /// Every requested step succeeded.
@@ -54,6 +60,9 @@ struct RealtimeReport {
 /// touch of `prefault_stack` bytes of this thread's stack (refused, not
 /// crashed, when the stack is smaller), and last pthread_setschedparam, so the
 /// page faults of the other steps happen before the thread outranks the rest.
+///
+/// cpu_dma_latency: the PM QoS request lasts as long as the file stays open,
+/// so the descriptor is kept (process-wide) until exit.
 ///
 /// Locking: MCL_CURRENT faults in and locks every mapping of the process,
 /// including every thread's whole stack, so give threads modest stacks.

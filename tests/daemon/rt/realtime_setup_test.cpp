@@ -138,3 +138,32 @@ TEST(RealtimeSetup, MlockallIsInEffectOrReportedWithItsErrno) {
 
 }  // namespace
 }  // namespace stiction::rt
+
+namespace stiction::rt {
+namespace {
+
+TEST(RealtimeSetup, CpuDmaLatencyIsHeldOrReportedWithItsErrno) {
+  std::thread t([] {
+    RealtimeOptions o;
+    o.prefault_stack = 0;
+    o.cpu_dma_latency = 0;
+    const RealtimeReport r = apply_realtime(o);
+    EXPECT_TRUE(r.dma_latency.requested);
+    EXPECT_EQ(r.dma_latency.value, 0);
+    if (r.dma_latency.ok) {
+      EXPECT_EQ(r.dma_latency.error, 0);
+      EXPECT_NE(r.describe().find("cpu_dma_latency 0: ok"), std::string::npos) << r.describe();
+    } else {
+      // Not root, or no /dev/cpu_dma_latency: the errno is there for the log.
+      EXPECT_NE(r.dma_latency.error, 0);
+      EXPECT_FALSE(r.all_ok());
+    }
+  });
+  t.join();
+  RealtimeOptions none;
+  none.prefault_stack = 0;
+  EXPECT_FALSE(apply_realtime(none).dma_latency.requested);
+}
+
+}  // namespace
+}  // namespace stiction::rt
