@@ -27,14 +27,17 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
 }
 
 nlohmann::json base_summary(const Experiment& e) {
-  return {{"experiment", e.spec.name},
-          {"config", e.path},
-          {"ts", e.spec.ts},
-          {"duration", e.spec.duration},
-          {"seed", e.plant.noise.seed},
-          {"noise_sigma", e.plant.noise.sigma},
-          {"plant_step", e.plant.step},
-          {"valve", {{"S", e.plant.valve.s}, {"J", e.plant.valve.j}}}};
+  nlohmann::json j{{"experiment", e.spec.name},
+                   {"config", e.path},
+                   {"ts", e.spec.ts},
+                   {"valve", {{"S", e.plant.valve.s}, {"J", e.plant.valve.j}}}};
+  if (e.spec.kind != Kind::kSignature) {  // the signature drives the valve alone
+    j["duration"] = e.spec.duration;
+    j["seed"] = e.plant.noise.seed;
+    j["noise_sigma"] = e.plant.noise.sigma;
+    j["plant_step"] = e.plant.step;
+  }
+  return j;
 }
 
 int run_timeseries(const Experiment& e, const fs::path& out, unsigned threads, bool quiet) {
@@ -75,6 +78,7 @@ int run_signature(const Experiment& e, const fs::path& out, bool quiet) {
   summary["kind"] = "signature";
   summary.update(to_json(s));
   summary["csv"] = e.spec.name + ".csv";
+  summary["duration"] = s.trace.empty() ? 0.0 : s.trace.back().t;
   write_json(out / "summary.json", summary);
   if (!quiet)
     std::printf(

@@ -27,13 +27,15 @@ std::string printable(const std::string& s) {
 }  // namespace
 
 std::string ConfigError::message() const {
+  // Appends only: GCC 12 warns (-Wrestrict, a false positive) on
+  // "literal" + std::string&& at -O3.
   std::string m = file;
-  if (line > 0) m += ":" + std::to_string(line);
-  m += ":";
-  if (!section.empty()) m += " [" + printable(section) + "]";
-  if (!key.empty()) m += " " + printable(key);
-  if (!key.empty() || !value.empty()) m += " = \"" + printable(value) + "\"";
-  if (!expected.empty()) m += (m.back() == ':' ? " " : ": ") + expected;
+  if (line > 0) m.append(":").append(std::to_string(line));
+  m.append(":");
+  if (!section.empty()) m.append(" [").append(printable(section)).append("]");
+  if (!key.empty()) m.append(" ").append(printable(key));
+  if (!key.empty() || !value.empty()) m.append(" = \"").append(printable(value)).append("\"");
+  if (!expected.empty()) m.append(m.back() == ':' ? " " : ": ").append(expected);
   return m;
 }
 
