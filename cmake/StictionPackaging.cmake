@@ -10,7 +10,7 @@
 #   P/lib/sysusers.d/stictiond.conf                  the service user, for systemd-sysusers
 #   SYSCONF/stictiond/stictiond.ini                  if config/stictiond.ini exists; an
 #                                                    existing one is never overwritten
-#   P/share/doc/stictiond/README-install.md, examples/{socketcan,analog}.conf (drop-ins)
+#   P/share/doc/stictiond/README.md, examples/{socketcan,analog}.conf (drop-ins)
 # where SYSCONF is /etc for P = /usr (or /), /etc/opt/... for P = /opt/...,
 # P/etc otherwise (GNUInstallDirs' rule, applied at install time so that a
 # tree configured for /usr/local still packages for /usr), or
@@ -19,7 +19,7 @@
 # cpack (in the build directory) builds stictiond_<version>_<arch>.deb with the
 # same files under /usr and /etc, the config as a conffile, a postinst that
 # creates the system user stictiond, and prerm/postrm that stop and forget
-# the service. See src/daemon/ctl/README-install.md.
+# the service. See README.md, "Installing stictiond on a box".
 include_guard(GLOBAL)
 include(GNUInstallDirs)
 
@@ -102,7 +102,7 @@ install(CODE [[
 
   file(INSTALL DESTINATION "${_st_doc}" TYPE FILE
        PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
-       FILES "${_st_root}/src/daemon/ctl/README-install.md")
+       FILES "${_st_root}/README.md")
 
   # The default config. On a live box (no DESTDIR) an existing, probably
   # tuned, file is kept and the shipped one goes beside it as .dist.
@@ -125,7 +125,7 @@ install(CODE [[
   endif()
 ]])
 
-# Example drop-ins for the CAN and analog backends (README-install.md).
+# Example drop-ins for the CAN and analog backends (README.md).
 install(FILES "${STICTION_ROOT}/packaging/dropins/socketcan.conf"
               "${STICTION_ROOT}/packaging/dropins/analog.conf"
         DESTINATION "${CMAKE_INSTALL_DATAROOTDIR}/doc/stictiond/examples")

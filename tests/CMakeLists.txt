@@ -30,6 +30,8 @@ add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(runner)
 add_subdirectory(daemon)
+add_subdirectory(hal/analog)
+add_subdirectory(daemon/analog)
 
 # The figure tooling on a short experiment set (python3-matplotlib).
 add_test(NAME plot_figures
@@ -38,3 +40,9 @@ add_test(NAME plot_figures
 set_tests_properties(plot_figures PROPERTIES LABELS "sim-figures" TIMEOUT 300)
 add_subdirectory(hal)
 add_subdirectory(vcan)
+
+# The README's configuration reference is generated from the key tables.
+add_test(NAME readme_reference
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_readme_reference.sh
+                 $<TARGET_FILE:stictiond> $<TARGET_FILE:stiction-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_reference PROPERTIES LABELS "unit-docs")

@@ -78,7 +78,7 @@ echo "--- dpkg-deb -c"
 echo "$list"
 for f in ./usr/bin/stictiond ./usr/bin/stictionctl ./usr/lib/systemd/system/stictiond.service \
          ./usr/lib/sysusers.d/stictiond.conf ./etc/stictiond/stictiond.ini \
-         ./usr/share/doc/stictiond/README-install.md \
+         ./usr/share/doc/stictiond/README.md \
          ./usr/share/doc/stictiond/examples/analog.conf ./usr/share/doc/stictiond/examples/socketcan.conf; do
   check "contains $f" grep -qE " $f\$" <<<"$list"
 done
