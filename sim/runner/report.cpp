@@ -1,5 +1,7 @@
 #include "runner/report.hpp"
 
+#include "json/index_json.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -90,22 +92,10 @@ std::vector<PaperRow> read_paper_table3(const std::string& path) {
   return rows;
 }
 
-nlohmann::json to_json(const control::IndexSnapshot& ix) {
-  return {{"duration_s", ix.duration},
-          {"iae", ix.iae},
-          {"ise", ix.ise},
-          {"vr", ix.vr},
-          {"stem_travel", ix.stem_travel},
-          {"op_travel", ix.op_travel},
-          {"pulses", ix.pulses},
-          {"hold_time_s", ix.hold_time},
-          {"failsafe_time_s", ix.failsafe_time}};
-}
-
 nlohmann::json to_json(const RunResult& r) {
   nlohmann::json windows = nlohmann::json::array();
   for (const WindowResult& w : r.windows) {
-    nlohmann::json j = to_json(w.indexes);
+    nlohmann::json j = w.indexes;
     j["name"] = w.window.name;
     j["start"] = w.window.start;
     j["end"] = w.window.end;
@@ -113,7 +103,7 @@ nlohmann::json to_json(const RunResult& r) {
   }
   return {{"label", r.label},
           {"windows", windows},
-          {"total", to_json(r.total)},
+          {"total", r.total},
           {"f_osc_measured_hz", r.f_osc_measured},
           {"hold_entries", r.hold_entries},
           {"first_hold_s", r.first_hold}};

@@ -30,7 +30,6 @@ struct PaperRow {
 /// Reads ../shared/reference-style wide CSV (comments with '#'); throws on a bad file.
 [[nodiscard]] std::vector<PaperRow> read_paper_table3(const std::string& path);
 
-[[nodiscard]] nlohmann::json to_json(const control::IndexSnapshot& ix);
 [[nodiscard]] nlohmann::json to_json(const RunResult& r);
 [[nodiscard]] nlohmann::json to_json(const Table3Result& t, const std::vector<PaperRow>& paper);
 [[nodiscard]] nlohmann::json to_json(const sim::SignatureResult& s);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "json/index_json.hpp"
+
 namespace stiction::daemon {
 
 namespace {
@@ -16,23 +18,11 @@ nlohmann::json to_json(const LatencySummary& s) {
           {"p50", s.p50},     {"p99", s.p99}, {"max", s.max}};
 }
 
-nlohmann::json to_json(const control::IndexSnapshot& ix) {
-  return {{"duration_s", ix.duration},
-          {"iae", ix.iae},
-          {"ise", ix.ise},
-          {"vr", ix.vr},
-          {"stem_travel", ix.stem_travel},
-          {"op_travel", ix.op_travel},
-          {"pulses", ix.pulses},
-          {"hold_time_s", ix.hold_time},
-          {"failsafe_time_s", ix.failsafe_time}};
-}
-
 nlohmann::json to_json(const LoopIdentity& id, const LoopStatus& s) {
   nlohmann::json counters = nlohmann::json::object();
   for (std::size_t i = 0; i < s.counter_count; ++i)
     counters[std::string(s.counters[i].name)] = s.counters[i].value;
-  nlohmann::json segment = to_json(s.segment);
+  nlohmann::json segment = s.segment;
   segment["mode"] = std::string(to_string(s.mode));
   return {{"name", id.name},
           {"backend", id.backend},
@@ -56,7 +46,7 @@ nlohmann::json to_json(const LoopIdentity& id, const LoopStatus& s) {
           {"pulses", s.total.pulses},
           {"hold_time_s", s.total.hold_time},
           {"failsafe_time_s", s.total.failsafe_time},
-          {"total", to_json(s.total)},
+          {"total", s.total},
           {"segment", segment},
           {"f_osc_hz", s.f_osc_measured},
           {"filter_cutoff_hz", s.filter_cutoff},

@@ -14,7 +14,6 @@ struct LoopIdentity {
 };
 
 [[nodiscard]] nlohmann::json to_json(const LatencySummary& s);
-[[nodiscard]] nlohmann::json to_json(const control::IndexSnapshot& ix);
 [[nodiscard]] nlohmann::json to_json(const LoopIdentity& id, const LoopStatus& s);
 
 struct DaemonIdentity {

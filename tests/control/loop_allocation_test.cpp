@@ -5,18 +5,15 @@
 #include <random>
 
 #include "control/loop.hpp"
+#include "paper_loop_params.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace stiction::control {
 namespace {
 
 LoopParams paper() {
-  LoopParams p;
-  p.ts = 0.05;
-  p.pi = PiParams{1.74, 1.14, 0.0, 100.0};
-  p.knocker = KnockerParams{0.5, 0.2, 7.2};
-  p.cr = ConstantReinforcementParams{8.0};
-  p.supervisor = SupervisorParams{0.3, 2.0, 1.0, 0.1, 4, 0.6};
+  LoopParams p = paper_loop_params();
+  p.supervisor.delta2_min = 0.1;  // a floor, so noise-free stretches do not re-arm at once
   return p;
 }
 

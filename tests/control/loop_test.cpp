@@ -1,4 +1,5 @@
 #include "control/loop.hpp"
+#include "paper_loop_params.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,14 +14,7 @@ namespace stiction::control {
 namespace {
 
 LoopParams paper() {
-  LoopParams p;
-  p.ts = 0.05;
-  p.pi = PiParams{1.74, 1.14, 0.0, 100.0};
-  p.knocker = KnockerParams{0.5, 0.2, 7.2};
-  p.cr = ConstantReinforcementParams{8.0};
-  p.supervisor = SupervisorParams{0.3, 2.0, 1.0, 0.0, 4, 0.6};
-  p.failsafe = FailsafeParams{FailsafeParams::Action::kHoldLast, 0.0, 1.0};
-  return p;
+  return paper_loop_params();
 }
 
 TEST(Loop, ValidateNamesBlockAndKey) {
