@@ -90,12 +90,7 @@ bool Loop::retune(const LoopParams& params) noexcept {
   if (validate(params) || params.ts != p_.ts) return false;
   const bool schedule_changed =
       params.knocker.hk != p_.knocker.hk || params.knocker.tau != p_.knocker.tau;
-  const bool detector_changed = params.detector.hysteresis != p_.detector.hysteresis ||
-                                params.detector.cycles != p_.detector.cycles ||
-                                params.detector.max_cv != p_.detector.max_cv ||
-                                params.detector.min_period != p_.detector.min_period ||
-                                params.detector.max_period != p_.detector.max_period ||
-                                params.detector.min_mean_error != p_.detector.min_mean_error;
+  const bool detector_changed = !(params.detector == p_.detector);
   const ReversalCounterParams vr = p_.vr;  // VR counting is fixed for the loop's life
   p_ = params;
   p_.vr = vr;

@@ -21,6 +21,7 @@ struct OscillationDetectorParams {
   double min_mean_error = 0.3;
 
   [[nodiscard]] ParamIssue validate(double ts) const noexcept;
+  bool operator==(const OscillationDetectorParams&) const = default;
 };
 
 /// The error of a PI loop has zero mean in a limit cycle (integral action), so
