@@ -139,10 +139,12 @@ set(CPACK_PACKAGE_CONTACT "${STICTION_PACKAGE_CONTACT}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Stiction-compensating valve controller firmware")
 # The summary above is the Description: line; this is the extended text.
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "stictiond runs one or more control loops (PI with Knocker or constant\n\
-reinforcement pulses, supervised by an oscillation detector) at a fixed scan\n\
-rate against simulated, SocketCAN or 4-20 mA (IIO) I/O, as a hardened\n\
-systemd service. stictionctl shows and operates the loops.")
+    "stictiond runs one or more control loops at a fixed scan rate: a PI\n\
+controller with Knocker or constant-reinforcement pulses against valve\n\
+stiction, under a supervisor that holds the PI output once the error cannot\n\
+be reduced (Cuadros, Munaro & Munareto 2012), against simulated, SocketCAN\n\
+or 4-20 mA (IIO) I/O, as a hardened systemd service. stictionctl shows and\n\
+operates the loops.")
 # Files are staged under DESTDIR with the prefix as given, so the absolute
 # /etc destination lands in the package and the unit points at /usr/bin.
 set(CPACK_SET_DESTDIR ON)
