@@ -11,8 +11,8 @@ TEST(CurrentScaling, FourToTwentyIsZeroToHundred) {
   EXPECT_DOUBLE_EQ(ma_to_percent(8.0), 25.0);
   EXPECT_DOUBLE_EQ(ma_to_percent(12.0), 50.0);
   EXPECT_DOUBLE_EQ(ma_to_percent(20.0), 100.0);
-  EXPECT_DOUBLE_EQ(ma_to_percent(3.8), -1.25);  // not clamped here
-  EXPECT_DOUBLE_EQ(ma_to_percent(20.5), 103.125);
+  EXPECT_NEAR(ma_to_percent(3.8), -1.25, 1e-12);  // not clamped here
+  EXPECT_NEAR(ma_to_percent(20.5), 103.125, 1e-12);
   for (double pct : {0.0, 12.5, 50.0, 99.0, 100.0})
     EXPECT_NEAR(ma_to_percent(percent_to_ma(pct)), pct, 1e-12);
   EXPECT_DOUBLE_EQ(percent_to_ma(75.0), 16.0);

@@ -15,17 +15,17 @@ struct BandCase {
 
 TEST(Ne43, EveryBandEdge) {
   const BandCase cases[] = {
-      {0.0, Ne43Band::kFailureLow},      {2.0, Ne43Band::kFailureLow},  // wire break
-      {3.59, Ne43Band::kFailureLow},     {3.6, Ne43Band::kFailureLow},  // at 3.6: failure
-      {3.6001, Ne43Band::kBelowRange},   {3.7, Ne43Band::kBelowRange},
-      {3.7999, Ne43Band::kBelowRange},   {3.8, Ne43Band::kSaturatedLow},  // at 3.8: valid
-      {3.9, Ne43Band::kSaturatedLow},    {3.9999, Ne43Band::kSaturatedLow},
-      {4.0, Ne43Band::kMeasurement},     {12.0, Ne43Band::kMeasurement},
-      {20.0, Ne43Band::kMeasurement},    {20.0001, Ne43Band::kSaturatedHigh},
+      {0.0, Ne43Band::kFailureLow},     {2.0, Ne43Band::kFailureLow},  // wire break
+      {3.59, Ne43Band::kFailureLow},    {3.6, Ne43Band::kFailureLow},  // at 3.6: failure
+      {3.6001, Ne43Band::kBelowRange},  {3.7, Ne43Band::kBelowRange},
+      {3.7999, Ne43Band::kBelowRange},  {3.8, Ne43Band::kSaturatedLow},  // at 3.8: valid
+      {3.9, Ne43Band::kSaturatedLow},   {3.9999, Ne43Band::kSaturatedLow},
+      {4.0, Ne43Band::kMeasurement},    {12.0, Ne43Band::kMeasurement},
+      {20.0, Ne43Band::kMeasurement},   {20.0001, Ne43Band::kSaturatedHigh},
       {20.5, Ne43Band::kSaturatedHigh},  // at 20.5: valid
-      {20.5001, Ne43Band::kAboveRange},  {20.9999, Ne43Band::kAboveRange},
-      {21.0, Ne43Band::kFailureHigh},    // at 21.0: failure
-      {21.01, Ne43Band::kFailureHigh},   {24.0, Ne43Band::kFailureHigh},
+      {20.5001, Ne43Band::kAboveRange}, {20.9999, Ne43Band::kAboveRange},
+      {21.0, Ne43Band::kFailureHigh},  // at 21.0: failure
+      {21.01, Ne43Band::kFailureHigh},  {24.0, Ne43Band::kFailureHigh},
       {-1.0, Ne43Band::kFailureLow},
   };
   for (const BandCase& c : cases)

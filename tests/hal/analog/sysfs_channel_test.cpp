@@ -25,13 +25,20 @@ TEST(ParseAttribute, NumbersAsSysfsPrintsThem) {
     double value;
   };
   const Case cases[] = {
-      {"12345\n", 12345},  {"0\n", 0},           {"-4000\n", -4000},
-      {"65535", 65535},    {"   812\n", 812},    {"0.000381469\n", 0.000381469},
-      {"-1.5e-3\n", -1.5e-3}, {"24.000000\n", 24}, {"7 \n", 7},
+      {"12345\n", 12345},
+      {"0\n", 0},
+      {"-4000\n", -4000},
+      {"65535", 65535},
+      {"   812\n", 812},
+      {"0.000381469\n", 0.000381469},
+      {"-1.5e-3\n", -1.5e-3},
+      {"24.000000\n", 24},
+      {"7 \n", 7},
       {"\t42\r\n", 42},
       // A regular file rewritten shorter at offset 0 keeps a stale tail: the
       // first line is the value.
-      {"123\n45\n", 123}, {"9\n99999\n", 9},
+      {"123\n45\n", 123},
+      {"9\n99999\n", 9},
   };
   for (const Case& c : cases) {
     double v = NAN;
