@@ -178,7 +178,8 @@ TEST(ClosedLoopVcan, PiThenProposedKnockerAgreesWithStictionSim) {
       static_cast<unsigned long long>(can.stats().kernel_drops),
       static_cast<unsigned long long>(end.faults));
 
-  EXPECT_NEAR(static_cast<double>(end.scan), kEnd / ts, 1.0);  // max_scans deadlines
+  // max_scans counts deadlines; a missed one (an overrun re-phases) has no scan
+  EXPECT_NEAR(static_cast<double>(end.scan + es.missed), kEnd / ts, 1.0);
   EXPECT_EQ(end.mode, control::Mode::kProposedKnocker);
   EXPECT_NEAR(pi.duration, kSwitch - kPiFrom, 1.0);
   EXPECT_LE(std::abs(pi.iae - pi_mean), 0.10 * pi_mean) << "PI-only IAE vs stiction-sim's mean";

@@ -157,4 +157,8 @@ c.check(loop["state"] != "FAILSAFE" and not loop["faults"]["active"],
         f"valid at the end (state {loop['state']})")
 c.check(loop["faults"]["count"] >= 6, f"{loop['faults']['count']} faults counted (each logged once)")
 c.check(cnt["pv_timeouts"] >= 3, f"pv_timeouts {cnt['pv_timeouts']}")
+lat = loop["pv_to_op_ns"]
+print(f"PV frame received -> OP frame sent (real time, stiction-plant lock-step): p50 "
+      f"{lat['p50'] / 1e6:.2f} ms, p99 {lat['p99'] / 1e6:.2f} ms; scan execution p50 "
+      f"{status['daemon']['exec_ns']['p50'] / 1e3:.0f} us, p99 {status['daemon']['exec_ns']['p99'] / 1e3:.0f} us")
 c.done()
