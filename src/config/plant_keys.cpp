@@ -130,7 +130,7 @@ B process_block() {
 B noise_block() {
   return B{"noise",
            "White Gaussian noise added to the measured PV (not to the process). The paper's "
-           "\"variance 0.2 %\" is read as a standard deviation (plant.md).",
+           "\"variance 0.2 %\" is read as a standard deviation: that reproduces its PI-only IAE.",
            {
                real<PlantSpec>(
                    "sigma", "%", closed(0, 100), kRestart, "standard deviation",
