@@ -204,7 +204,11 @@ int CanPlant::run(std::string& error) {
       send_pv(false);
     } else {
       now = rt::monotonic_ns();
-      const std::int64_t heartbeat_at = last_send + 3 * wall_period;
+      // Until the first OP frame, repeat the PV every period: a daemon starting
+      // now binds its socket at least one period before its first scan, so that
+      // scan finds PV(0) and the run starts as stiction-sim's does (no start-up
+      // FAILSAFE). Afterwards every 3 periods, to show a restarted daemon data.
+      const std::int64_t heartbeat_at = last_send + (counts_.op_frames > 0 ? 3 : 1) * wall_period;
       const int wait_ms =
           static_cast<int>(std::clamp<std::int64_t>((heartbeat_at - now) / 1'000'000 + 1, 0, 1000));
       const int ready = socket_.wait_readable(wait_ms);

@@ -231,12 +231,23 @@ int Daemon::run() {
   drain_ = std::make_unique<rt::LogDrain>(log_queue_, writer_);
   drain_->start();
 
-  const bool all_sim = std::all_of(config_.loops.begin(), config_.loops.end(),
-                                   [](const LoopConfig& l) { return l.settings.backend == "sim"; });
-  if (options_.sim_speed != 1 && !all_sim) {
-    writer_.log(LogLevel::kError, "--sim-speed needs every loop on the sim backend");
+  // --sim-speed shortens the wall-clock scan period. That is meaningful for a
+  // simulated plant: the sim backend, or stiction-plant answering OP frames on
+  // a CAN bus in lock-step. Never for a 4-20 mA loop.
+  const bool simulated = std::all_of(config_.loops.begin(), config_.loops.end(), [](const auto& l) {
+    return l.settings.backend == "sim" || l.settings.backend == "socketcan";
+  });
+  if (options_.sim_speed != 1 && !simulated) {
+    writer_.log(LogLevel::kError,
+                "--sim-speed needs every loop on the sim or socketcan backend (a simulated plant)");
     return 2;
   }
+  if (options_.sim_speed != 1)
+    for (const LoopConfig& l : config_.loops)
+      if (l.settings.backend == "socketcan")
+        writer_.log(LogLevel::kWarning,
+                    "--sim-speed %g: loop %s scans its CAN bus %g times faster than its period",
+                    options_.sim_speed, l.name.c_str(), options_.sim_speed);
   for (const LoopConfig& l : config_.loops) {
     loops_.push_back(std::make_unique<LoopRuntime>(l, l.backend->create(config_.daemon.period)));
     std::string error;

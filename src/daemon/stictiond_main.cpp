@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
                  "stop after this many seconds (whole scans) as if SIGTERM came");
   app.add_option("--status-json", run.status_json, "write the final status to this file at exit");
   app.add_option("--sim-speed", run.sim_speed,
-                 "sim backends only: plant time runs N times faster than the wall clock")
+                 "simulated plants only (sim, or socketcan against stiction-plant): scan N times "
+                 "faster than the configured period")
       ->check(CLI::Range(0.01, 1000.0));
   app.add_option("--socket", run.socket, "control socket path (overrides [daemon] socket)");
   std::vector<std::string> sets;

@@ -11,8 +11,11 @@ stiction_test(socketcan_allocation_vcan_test
   LABELS can)
 stiction_test(closed_loop_vcan_test
   SOURCES closed_loop_vcan_test.cpp
-  LIBS stiction::daemon stiction::runner stiction_can_plant
+  LIBS stiction::daemon stiction::runner stiction_can_plant stiction_subprocess
   LABELS can)
+target_compile_definitions(closed_loop_vcan_test PRIVATE
+  STICTIOND_BIN="$<TARGET_FILE:stictiond>" STICTIONCTL_BIN="$<TARGET_FILE:stictionctl>")
+add_dependencies(closed_loop_vcan_test stictiond stictionctl)
 foreach(t socketcan_backend_vcan_test socketcan_allocation_vcan_test closed_loop_vcan_test)
   target_compile_definitions(${t} PRIVATE STICTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                           STICTION_PLANT="$<TARGET_FILE:stiction-plant>")

@@ -1,54 +1,31 @@
-// Closed loop on vcan: the daemon's scan engine and loop runtime (stictiond's
-// code, in-process so its clock can run N times faster) with the socketcan
-// backend, against stiction-plant (a separate process, lock-step on the OP
-// frames). PI alone to 150 s (indexes over 50-150 s), then proposed+knocker
-// by a mode command frame, to 300 s. Compared with 10 stiction-sim runs of the
-// same scenario (seeds 1..10). Skipped without vcan.
+// Closed loop on vcan: the stictiond binary with the socketcan backend against
+// stiction-plant (a separate process, lock-step on the OP frames), both at
+// --speed N. PI alone to 150 s (indexes over 50-150 s, reset with stictionctl),
+// then proposed+knocker by a mode command frame on the bus, to 300 s. Compared
+// with 10 stiction-sim runs of the same scenario (seeds 1..10). Skipped without
+// vcan.
 //
 // STICTION_CAN_SPEED (default 10): plant time / wall time.
 #include <gtest/gtest.h>
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "can_plant.hpp"
-#include "daemon/backends/socketcan_backend_config.hpp"
 #include "daemon/daemon_config.hpp"
-#include "daemon/loop_runtime.hpp"
-#include "daemon/scan_engine.hpp"
 #include "runner/scenario.hpp"
+#include "support/subprocess.hpp"
 #include "vcan_support.hpp"
-
-extern char** environ;
 
 namespace stiction::daemon {
 namespace {
 
 constexpr double kSwitch = 150, kEnd = 300, kPiFrom = 50;
-
-struct Plant {
-  pid_t pid = -1;
-  explicit Plant(const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    EXPECT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
-  }
-  int stop() {
-    if (pid <= 0) return -1;
-    kill(pid, SIGTERM);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    pid = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  ~Plant() { stop(); }
-};
 
 double speed_from_env() {
   const char* e = std::getenv("STICTION_CAN_SPEED");
@@ -56,69 +33,80 @@ double speed_from_env() {
   return v > 0 ? v : 10.0;
 }
 
+std::string fmt(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 TEST(ClosedLoopVcan, PiThenProposedKnockerAgreesWithStictionSim) {
   STICTION_REQUIRE_VCAN();
   const std::string cfg = STICTION_SOURCE_DIR "/config/can/closed-loop.ini";
   const std::string plant_cfg = STICTION_SOURCE_DIR "/config/can/closed-loop-plant.ini";
   const double speed = speed_from_env();
-  DaemonConfig config = load_daemon_config(cfg);
-  LoopConfig& loop = config.loops.at(0);
+  const DaemonConfig config = load_daemon_config(cfg);
+  const LoopConfig& loop = config.loops.at(0);
   const double ts = config.daemon.period;
-  hal::SocketcanParams p = dynamic_cast<const SocketcanBackendConfig&>(*loop.backend).params();
-  p.interface = test::vcan_iface();
-  auto backend = std::make_unique<hal::SocketcanBackend>(p);
-  const hal::SocketcanBackend& can = *backend;
-  std::vector<std::unique_ptr<LoopRuntime>> loops;
-  loops.push_back(std::make_unique<LoopRuntime>(loop, std::move(backend)));
-  std::string error;
-  ASSERT_TRUE(loops[0]->open(error)) << error;
-  hal::can::CanSocket host;  // the supervisory host sending the mode command
-  ASSERT_TRUE(test::open_peer(host, {}));
+  const std::string iface = test::vcan_iface();
+  const std::string dir = test::temp_dir("canloop");
+  const std::string sock = dir + "/s.sock";
+  // The supervisory host: sends the mode command and watches the bus. It counts
+  // the daemon's OP frames (one per scan: plant time, exactly) and reads HOLD
+  // from the status frame, so it never disturbs the lock-step exchange the way
+  // polling stictionctl on the one-CPU user-mode guest does.
+  hal::can::CanSocket host;
+  ASSERT_TRUE(test::open_peer(
+      host, {hal::can::exact_filter(0x201, false), hal::can::exact_filter(0x381, false)}));
 
-  Plant plant({STICTION_PLANT, "--config", cfg, "--plant", plant_cfg, "--interface", p.interface,
-               "--sync", "op", "--speed", std::to_string(speed), "--seed", "1"});
+  test::Child plant({STICTION_PLANT, "--config", cfg, "--plant", plant_cfg, "--interface", iface,
+                     "--sync", "op", "--speed", fmt(speed), "--seed", "1"});
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let it bind and send PV(0)
+  test::Child daemon({STICTIOND_BIN, "--config", cfg, "--socket", sock, "--set",
+                      "loop." + loop.name + ".can.interface=" + iface, "--set",
+                      "loop." + loop.name + ".mode=pi", "--sim-speed", fmt(speed), "--duration",
+                      fmt(kEnd / speed), "--status-json", dir + "/status.json"});
+  const auto ctl = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {STICTIONCTL_BIN, "--socket", sock});
+    return test::run(args, 10);
+  };
 
-  rt::LogQueue log;
-  EngineOptions eo;
-  eo.period_ns = std::llround(ts / speed * 1e9);
-  eo.max_scans = std::llround(kEnd / ts);
-  ScanEngine engine(eo, loops, log);
-  (void)engine.start();
-
-  control::IndexSnapshot pi{};
+  nlohmann::json pi;
+  long op_frames = 0;
   bool reset_sent = false, switched = false, hold_seen = false;
-  std::int64_t hold_scan = -1;
-  while (!engine.finished()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    rt::LogRecord r;
-    while (log.try_pop(r)) {
+  double hold_t = -1;
+  std::array<hal::can::RxFrame, hal::can::CanSocket::kBatch> rx{};
+  while (daemon.running()) {
+    (void)host.wait_readable(50);
+    const hal::can::RxResult r = host.receive(rx);
+    for (int i = 0; i < r.count; ++i) {
+      const can_frame& f = rx[static_cast<std::size_t>(i)].frame;
+      if (f.can_id == 0x201) ++op_frames;
+      if (f.can_id == 0x381 && f.data[0] == 3 && !hold_seen) {  // state 3 = HOLD
+        hold_seen = true;
+        hold_t = static_cast<double>(op_frames) * ts;
+      }
     }
-    const auto s = loops[0]->status().read();
-    if (!s) continue;
-    const double t = static_cast<double>(s->scan) * ts;
+    const double t = static_cast<double>(op_frames) * ts;
     if (!reset_sent && t >= kPiFrom) {
-      Command c;
-      c.kind = Command::Kind::kResetIndexes;
-      c.seq = 1;
-      ASSERT_TRUE(engine.socket_commands().try_push(c));
+      ASSERT_EQ(ctl({"reset", loop.name}).status, 0);
       reset_sent = true;
     }
     if (!switched && t >= kSwitch) {
-      pi = s->segment;  // 50 .. 150 s, in pi
+      const auto st = ctl({"status", "--json"});
+      ASSERT_EQ(st.status, 0) << st.err;
+      pi = nlohmann::json::parse(st.out).at("loops").at(0).at("segment");  // 50 .. 150 s, in pi
       // SP 50.00 %, mode 4 = proposed+knocker
       ASSERT_TRUE(test::send_frame(host, test::frame(0x301, {0x88, 0x13, 0x04})));
       switched = true;
     }
-    if (s->state == control::LoopState::kHold && !hold_seen) {
-      hold_seen = true;
-      hold_scan = s->scan;
-    }
   }
-  engine.join();
-  const LoopStatus end = loops[0]->status().read().value();
-  const EngineStatus es = engine.status().read().value();
-  EXPECT_EQ(plant.stop(), 0);
+  ASSERT_EQ(daemon.wait(10), 0) << daemon.err();
+  plant.signal(SIGTERM);
+  EXPECT_EQ(plant.wait(10), 0) << plant.err();
+  ASSERT_TRUE(switched) << daemon.err();
+  const auto status = nlohmann::json::parse(test::read_file(dir + "/status.json"));
+  const auto& end = status.at("loops").at(0);
+  const auto& es = status.at("daemon");
 
   // stiction-sim: the same loop and plant, 10 seeds.
   runner::Scenario sc;
@@ -150,45 +138,47 @@ TEST(ClosedLoopVcan, PiThenProposedKnockerAgreesWithStictionSim) {
   }
   const double pi_mean = pi_sum / 10;
   std::printf("closed loop on vcan at speed %g: %lld scans, %lld overruns, %lld missed\n", speed,
-              static_cast<long long>(es.scans), static_cast<long long>(es.overruns),
-              static_cast<long long>(es.missed));
+              es.at("scans").get<long long>(), es.at("overruns").get<long long>(),
+              es.at("missed").get<long long>());
+  const double pi_iae = pi.at("iae").get<double>();
+  const auto& seg = end.at("segment");
+  const double iae = seg.at("iae").get<double>();
+  const double vr = seg.at("vr").get<double>();
+  const auto ns = [](const nlohmann::json& j, const char* k) { return j.at(k).get<long long>(); };
   std::printf(
       "  PI 50-150 s: IAE %.4f (stiction-sim: seed 1 %.4f, 10 seeds %.4f..%.4f, mean "
       "%.4f; %+.1f %% of the mean), VR %lld\n",
-      pi.iae, pi_seed1, pi_lo, pi_hi, pi_mean, 100 * (pi.iae - pi_mean) / pi_mean,
-      static_cast<long long>(pi.vr));
+      pi_iae, pi_seed1, pi_lo, pi_hi, pi_mean, 100 * (pi_iae - pi_mean) / pi_mean,
+      pi.at("vr").get<long long>());
   std::printf(
-      "  proposed+knocker 150-300 s: IAE %.4f (stiction-sim %.4f..%.4f), VR %lld "
+      "  proposed+knocker 150-300 s: IAE %.4f (stiction-sim %.4f..%.4f), VR %g "
       "(%g..%g), HOLD %s at %.1f s (stiction-sim: %d of 10 runs), hold %.1f s\n",
-      end.segment.iae, iae_lo, iae_hi, static_cast<long long>(end.segment.vr), vr_lo, vr_hi,
-      hold_seen ? "reached" : "NOT reached", static_cast<double>(hold_scan) * ts, sim_holds,
-      end.segment.hold_time);
+      iae, iae_lo, iae_hi, vr, vr_lo, vr_hi, hold_seen ? "reached" : "NOT reached", hold_t,
+      sim_holds, seg.at("hold_time_s").get<double>());
   std::printf(
       "  PV frame received -> OP frame sent (daemon, ns): p50 %lld, p99 %lld, max %lld; "
       "scan execution p50 %lld p99 %lld ns\n",
-      static_cast<long long>(end.pv_to_op.p50), static_cast<long long>(end.pv_to_op.p99),
-      static_cast<long long>(end.pv_to_op.max), static_cast<long long>(es.execution.p50),
-      static_cast<long long>(es.execution.p99));
+      ns(end.at("pv_to_op_ns"), "p50"), ns(end.at("pv_to_op_ns"), "p99"),
+      ns(end.at("pv_to_op_ns"), "max"), ns(es.at("exec_ns"), "p50"), ns(es.at("exec_ns"), "p99"));
+  const auto& c = end.at("counters");
   std::printf(
-      "  backend: %llu PV frames, %llu malformed, %llu timeouts, %llu kernel drops; "
-      "%llu faults\n",
-      static_cast<unsigned long long>(can.stats().pv_frames),
-      static_cast<unsigned long long>(can.stats().rx_malformed),
-      static_cast<unsigned long long>(can.stats().pv_timeouts),
-      static_cast<unsigned long long>(can.stats().kernel_drops),
-      static_cast<unsigned long long>(end.faults));
+      "  backend: %lld PV frames, %lld malformed, %lld timeouts, %lld kernel drops; "
+      "%lld faults\n",
+      ns(c, "pv_frames"), ns(c, "rx_malformed"), ns(c, "pv_timeouts"), ns(c, "kernel_drops"),
+      ns(end.at("faults"), "count"));
 
-  // max_scans counts deadlines; a missed one (an overrun re-phases) has no scan
-  EXPECT_NEAR(static_cast<double>(end.scan + es.missed), kEnd / ts, 1.0);
-  EXPECT_EQ(end.mode, control::Mode::kProposedKnocker);
-  EXPECT_NEAR(pi.duration, kSwitch - kPiFrom, 1.0);
-  EXPECT_LE(std::abs(pi.iae - pi_mean), 0.10 * pi_mean) << "PI-only IAE vs stiction-sim's mean";
+  // --duration counts deadlines; a missed one (an overrun re-phases) has no scan
+  EXPECT_NEAR(static_cast<double>(end.at("scan").get<long long>() + ns(es, "missed")), kEnd / ts,
+              1.0);
+  EXPECT_EQ(end.at("mode"), "proposed+knocker");
+  EXPECT_NEAR(pi.at("duration_s").get<double>(), kSwitch - kPiFrom, 1.0);
+  EXPECT_LE(std::abs(pi_iae - pi_mean), 0.10 * pi_mean) << "PI-only IAE vs stiction-sim's mean";
   EXPECT_TRUE(hold_seen) << "the loop never reached HOLD";
-  EXPECT_GE(end.segment.iae, iae_lo);
-  EXPECT_LE(end.segment.iae, iae_hi);
-  EXPECT_GE(static_cast<double>(end.segment.vr), vr_lo);
-  EXPECT_LE(static_cast<double>(end.segment.vr), vr_hi);
-  EXPECT_LE(end.faults, 1u);  // at most the start, before the first PV frame
+  EXPECT_GE(iae, iae_lo);
+  EXPECT_LE(iae, iae_hi);
+  EXPECT_GE(vr, vr_lo);
+  EXPECT_LE(vr, vr_hi);
+  EXPECT_LE(ns(end.at("faults"), "count"), 1);  // at most the start, before the first PV frame
 }
 
 }  // namespace
