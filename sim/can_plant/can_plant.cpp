@@ -23,30 +23,11 @@ std::uint64_t splitmix(std::uint64_t& s) noexcept {
 }
 }  // namespace
 
-// [valve], [process], [noise], [plant] of an experiment-style file.
 sim::PlantParams load_plant_file(const std::string& path, double period,
                                  const std::uint64_t* seed) {
-  config::PlantSpec spec;
-  for (const auto& b : config::plant_blocks()) config::apply_defaults(b, spec);
-  config::IniFile file;
-  if (!path.empty()) {
-    file = config::read_ini(path);
-    config::ConfigErrors errors = file.errors;
-    for (const config::IniSection& s : file.sections) {
-      if (const auto* b = config::plant_block(s.name))
-        config::apply_section(*b, path, s, spec, errors);
-      else
-        errors.push_back(
-            {path, s.line, s.name, "", "", "one of [valve], [process], [noise], [plant]"});
-    }
-    if (!errors.empty()) throw config::ConfigException(std::move(errors));
-  }
-  if (seed != nullptr) spec.noise.seed = *seed;
-  config::ConfigErrors errors;
-  auto p = config::check_plant(
-      spec, period, file, [](std::string_view b) { return std::string(b); }, errors);
-  if (!p) throw config::ConfigException(std::move(errors));
-  return *p;
+  std::vector<config::Override> o;
+  if (seed != nullptr) o.push_back({"noise", "seed", std::to_string(*seed)});
+  return config::load_plant_file(path, period, o);
 }
 
 CanPlant::CanPlant(CanPlantOptions options)

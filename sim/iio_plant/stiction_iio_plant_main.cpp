@@ -36,27 +36,6 @@ sim::CurrentFault parse_fault(const std::string& text) {
   return f;
 }
 
-/// [valve], [process], [noise], [plant] of an INI file (the experiment files' tables).
-bool load_plant(const std::string& path, double period, config::PlantSpec& spec,
-                sim::PlantParams& out) {
-  const config::IniFile file = path.empty() ? config::IniFile{} : config::read_ini(path);
-  config::ConfigErrors errors = file.errors;
-  for (const config::IniSection& s : file.sections) {
-    if (const auto* b = config::plant_block(s.name))
-      config::apply_section(*b, path, s, spec, errors);
-    else
-      errors.push_back(
-          {path, s.line, s.name, "", "", "one of [valve], [process], [noise], [plant]"});
-  }
-  if (errors.empty()) {
-    if (auto p = config::check_plant(
-            spec, period, file, [](std::string_view b) { return std::string(b); }, errors))
-      out = *p;
-  }
-  for (const auto& e : errors) std::cerr << e.message() << "\n";
-  return errors.empty();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,13 +100,15 @@ int main(int argc, char** argv) {
   sim::IioPlantParams params;
   params.tree = tree;
   params.period = period;
-  config::PlantSpec spec;
-  for (const auto& b : config::plant_blocks()) config::apply_defaults(b, spec);
-  if (seed >= 0) spec.noise.seed = static_cast<std::uint64_t>(seed);
-  if (sigma >= 0) spec.noise.sigma = sigma;
-  if (!load_plant(plant_file, period, spec, params.plant)) return 2;
-  if (seed >= 0) params.plant.noise.seed = static_cast<std::uint64_t>(seed);
-  if (sigma >= 0) params.plant.noise.sigma = sigma;
+  std::vector<config::Override> overrides;
+  if (seed >= 0) overrides.push_back({"noise", "seed", std::to_string(seed)});
+  if (sigma >= 0) overrides.push_back({"noise", "sigma", config::format_real(sigma)});
+  try {
+    params.plant = config::load_plant_file(plant_file, period, overrides);
+  } catch (const config::ConfigException& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
   try {
     for (const auto& f : faults) params.faults.push_back(parse_fault(f));
   } catch (const CLI::Error& e) {

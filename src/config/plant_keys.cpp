@@ -192,6 +192,33 @@ const B* plant_block(std::string_view name) {
   return nullptr;
 }
 
+sim::PlantParams load_plant_file(const std::string& path, double ts,
+                                 const std::vector<Override>& overrides) {
+  PlantSpec spec;
+  for (const auto& b : plant_blocks()) apply_defaults(b, spec);
+  const IniFile file = path.empty() ? IniFile{} : read_ini(path);
+  const IniFile set = overrides_as_file(overrides);
+  ConfigErrors errors = file.errors;
+  errors.insert(errors.end(), set.errors.begin(), set.errors.end());
+  for (const IniFile* f : {&file, &set}) {
+    for (const IniSection& s : f->sections) {
+      if (const auto* b = plant_block(s.name)) {
+        apply_section(*b, f->path, s, spec, errors, f == &set ? Apply::kOverlay : Apply::kAll);
+      } else {
+        errors.push_back(
+            {f->path, s.line, s.name, "", "", "one of [valve], [process], [noise], [plant]"});
+      }
+    }
+  }
+  if (errors.empty()) {
+    const IniFile located = merge_overlay(file, set);
+    if (auto p = check_plant(
+            spec, ts, located, [](std::string_view b) { return std::string(b); }, errors))
+      return *p;
+  }
+  throw ConfigException(std::move(errors));
+}
+
 namespace detail {
 
 std::string_view plant_block_of_key(std::string_view key) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "config/overrides.hpp"
 #include "config/schema.hpp"
 #include "sim/plant.hpp"
 
@@ -34,6 +35,13 @@ struct PlantSpec {
   /// the state-space matrices do not parse or do not fit together.
   [[nodiscard]] sim::PlantParams build() const;
 };
+
+/// The plant of a file holding only [valve], [process], [noise] and [plant]
+/// (the experiment files' tables; an empty path: their defaults), with
+/// `overrides` (e.g. noise.seed=3) on top, validated for scan period `ts`.
+/// Throws ConfigException with file:line (or --set:N) for every problem.
+[[nodiscard]] sim::PlantParams load_plant_file(const std::string& path, double ts,
+                                               const std::vector<Override>& overrides = {});
 
 /// The plant blocks, in documentation order.
 [[nodiscard]] const std::vector<Block<PlantSpec>>& plant_blocks();
