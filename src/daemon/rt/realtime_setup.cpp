@@ -38,14 +38,13 @@ void lock_memory(RealtimeStep& step) {
     step.error = errno;
     return;
   }
+  step.ok = true;  // the lock is in effect from here on
   // With memory locked, a free() that trims the heap or unmaps a large block
-  // would make the next malloc fault pages in again: keep freed memory.
-  // mallopt returns 1 on success, 0 on error (and sets no errno).
-  if (mallopt(M_TRIM_THRESHOLD, -1) != 1 || mallopt(M_MMAP_MAX, 0) != 1) {
-    step.error = EINVAL;
-    return;
-  }
-  step.ok = true;
+  // would make the next malloc fault pages in again: keep freed memory. Best
+  // effort: an allocator that is not glibc's (a sanitizer's) ignores mallopt,
+  // which leaves the lock itself in force.
+  (void)mallopt(M_TRIM_THRESHOLD, -1);
+  (void)mallopt(M_MMAP_MAX, 0);
 }
 
 // Bytes of this thread's stack between here and its end, or 0 if unknown.

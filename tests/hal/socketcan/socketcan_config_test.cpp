@@ -109,7 +109,8 @@ TEST(SocketcanConfig, HexDecimalAndExtendedIds) {
   t.replace(t.find("id = 0x181"), 10, "id = 385");
   t.replace(t.find("id = 0x201"), 10, "id = 0X1ABCDE0F\nextended = true");
   TempFile f(t);
-  const hal::SocketcanParams& p = params_of(load_daemon_config(f.path));
+  const DaemonConfig c = load_daemon_config(f.path);  // params_of() refers into it
+  const hal::SocketcanParams& p = params_of(c);
   EXPECT_EQ(p.map[Role::kPv]->id, 385u);
   EXPECT_EQ(p.map[Role::kOp]->id, 0x1ABCDE0Fu);
   EXPECT_TRUE(p.map[Role::kOp]->extended);
