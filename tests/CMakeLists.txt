@@ -12,9 +12,12 @@ add_library(stiction_subprocess STATIC support/subprocess.cpp)
 target_include_directories(stiction_subprocess PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 stiction_warnings(stiction_subprocess)
 
-# stiction_test(NAME SOURCES src... LIBS lib... [LABELS l...])
+# stiction_test(NAME SOURCES src... LIBS lib... [LABELS l...] [ONE_PROCESS])
+# Each GoogleTest test becomes its own CTest test, run in its own process;
+# ONE_PROCESS registers the binary as a single CTest test instead, for suites
+# whose shared set-up (SetUpTestSuite) is expensive.
 function(stiction_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ONE_PROCESS" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} stiction_alloc_counter GTest::gtest_main)
   stiction_warnings(${name})
@@ -22,7 +25,12 @@ function(stiction_test name)
   # cannot survive it: join the labels into one ("unit-control"). `ctest -L`
   # takes a regular expression, so `-L control` and `-L unit` both still select.
   string(JOIN "-" label ${T_LABELS})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+  if(T_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT 900)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(control)

@@ -8,5 +8,6 @@ target_compile_definitions(runner_test PRIVATE STICTION_SOURCE_DIR="${PROJECT_SO
 stiction_test(paper_study_test
   SOURCES paper_study_test.cpp
   LIBS stiction::runner
-  LABELS sim study)
+  LABELS sim study
+  ONE_PROCESS)  # the Table3 suite runs the Monte Carlo once for all its tests
 target_compile_definitions(paper_study_test PRIVATE STICTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
