@@ -108,7 +108,8 @@ TEST(CanSignal, EncodeClampsToRangeAndRawField) {
   EXPECT_EQ(d[0], 0x80);
   const Signal u64(sig(0, 8, ByteOrder::kLittle, false));
   EXPECT_EQ(u64.encode(1e30, d), EncodeStatus::kClamped);
-  EXPECT_EQ(read_bits(d, 0, 8, ByteOrder::kLittle), ~std::uint64_t{0} - 2047);  // largest double < 2^64
+  EXPECT_EQ(read_bits(d, 0, 8, ByteOrder::kLittle),
+            ~std::uint64_t{0} - 2047);  // largest double < 2^64
   const Signal i64(sig(0, 8, ByteOrder::kBig, true));
   EXPECT_EQ(i64.encode(-1e30, d), EncodeStatus::kClamped);
   EXPECT_EQ(read_bits(d, 0, 8, ByteOrder::kBig), std::uint64_t{1} << 63);

@@ -47,8 +47,8 @@ TEST(FrameMap, PvAndOpAreRequired) {
 
 TEST(FrameMap, SignalIssuesAreReportedPerSignal) {
   FrameMap m = minimal();
-  m[Role::kPv]->id = 0x800;              // 11-bit ID too large
-  m[Role::kOp] = at(0x201, 6, 4);        // past the 8-byte frame
+  m[Role::kPv]->id = 0x800;        // 11-bit ID too large
+  m[Role::kOp] = at(0x201, 6, 4);  // past the 8-byte frame
   EXPECT_EQ(keys(m.validate()), "pv.id op.length ");
 }
 

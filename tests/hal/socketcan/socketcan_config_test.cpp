@@ -2,10 +2,10 @@
 // every start-up check with its file:line, --print-config round trip.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "daemon/backends/socketcan_backend_config.hpp"
 #include "daemon/daemon_config.hpp"
