@@ -54,3 +54,9 @@ add_test(NAME readme_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_readme_reference.sh
                  $<TARGET_FILE:stictiond> $<TARGET_FILE:stiction-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_reference PROPERTIES LABELS "unit-docs")
+
+# stiction-analyze against stiction-sim's summary and a hand-made candump log.
+add_test(NAME stiction_analyze
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_analyze.sh
+                 $<TARGET_FILE:stiction-analyze> $<TARGET_FILE:stiction-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stiction_analyze PROPERTIES LABELS "unit-tools")
