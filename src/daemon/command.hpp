@@ -10,8 +10,12 @@ namespace stiction::daemon {
 struct Command {
   enum class Kind : std::uint8_t { kSp, kMode, kManualOp, kResetIndexes, kRetune };
   Kind kind = Kind::kSp;
-  std::uint32_t loop = 0;                   ///< index into the daemon's loops
-  std::uint64_t seq = 0;                    ///< echoed in LoopStatus::commands once applied
+  std::uint32_t loop = 0;  ///< index into the daemon's loops
+  /// Who sent it: each source has its own queue, its own sequence numbers and
+  /// its own acknowledgement (LoopStatus::acked), so their orders never mix.
+  enum class Source : std::uint8_t { kSocket, kReload };
+  Source source = Source::kSocket;
+  std::uint64_t seq = 0;                    ///< LoopStatus::acked[source] once applied
   double value = 0;                         ///< kSp, kManualOp
   control::Mode mode = control::Mode::kPi;  ///< kMode
   control::LoopParams params;               ///< kRetune

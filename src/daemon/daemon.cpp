@@ -77,8 +77,13 @@ nlohmann::json Daemon::status() const {
   return {{"ok", true}, {"daemon", to_json(id, es)}, {"loops", loops}};
 }
 
-bool Daemon::send(Command c, CommandQueue& q, double timeout_s) {
-  c.seq = next_seq_++;
+// The socket thread and the main thread (SIGHUP) are the single producers of
+// their own queues.
+bool Daemon::send(Command c, double timeout_s) {
+  const auto src = static_cast<std::size_t>(c.source);
+  CommandQueue& q = c.source == Command::Source::kSocket ? engine_->socket_commands()
+                                                         : engine_->reload_commands();
+  c.seq = next_seq_[src]++;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!q.try_push(c)) {
     if (std::chrono::steady_clock::now() > deadline) return false;
@@ -87,7 +92,7 @@ bool Daemon::send(Command c, CommandQueue& q, double timeout_s) {
   // Wait until the scan thread has applied it, so the reply is the truth.
   while (std::chrono::steady_clock::now() < deadline) {
     LoopStatus s;
-    if (loops_[c.loop]->status().read_into(s) && s.commands >= c.seq) return true;
+    if (loops_[c.loop]->status().read_into(s) && s.acked[src] >= c.seq) return true;
     if (engine_->finished()) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -130,7 +135,7 @@ nlohmann::json Daemon::handle(const nlohmann::json& request) {
     case ctl::Command::kStatus:
       break;
   }
-  if (!send(c, engine_->socket_commands(), 2.0))
+  if (!send(c, 2.0))
     return ctl::error_response("the scan thread did not take the command within 2 s");
   writer_.log(LogLevel::kInfo, "loop %s: %s %s", r.loop.c_str(),
               std::string(ctl::to_string(r.cmd)).c_str(),
@@ -171,7 +176,8 @@ void Daemon::reload() {
       if (a.str() != b.str() || cur.settings.backend != n.settings.backend)
         writer_.log(LogLevel::kWarning,
                     "reload: loop %s backend settings changed; kept until restart", n.name.c_str());
-      if (send(c, engine_->reload_commands(), 5.0)) {
+      c.source = Command::Source::kReload;
+      if (send(c, 5.0)) {
         cur.params = c.params;
         ++retuned;
       } else {

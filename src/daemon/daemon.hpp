@@ -2,6 +2,7 @@
 // socket, systemd notification, signals.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -53,7 +54,7 @@ class Daemon {
 
  private:
   int index_of(const std::string& loop) const;
-  bool send(Command c, CommandQueue& q, double timeout_s);
+  bool send(Command c, double timeout_s);
   void update_systemd_status();
   [[nodiscard]] bool healthy() const;
 
@@ -68,7 +69,7 @@ class Daemon {
   std::unique_ptr<rt::WatchdogGate> watchdog_;
   std::unique_ptr<ctl::ControlServer> server_;
   DaemonIdentity identity_;
-  std::atomic<std::uint64_t> next_seq_{1};
+  std::array<std::atomic<std::uint64_t>, 2> next_seq_{1, 1};  // per Command::Source
 };
 
 }  // namespace stiction::daemon

@@ -118,7 +118,7 @@ void LoopRuntime::apply(const Command& c, rt::LogQueue& log) noexcept {
                 name_.c_str());
       break;
   }
-  commands_ = c.seq;
+  acked_[static_cast<std::size_t>(c.source)] = c.seq;
 }
 
 void LoopRuntime::shutdown(std::int64_t now_ns, rt::LogQueue& log) noexcept {
@@ -168,7 +168,7 @@ void LoopRuntime::publish(const control::LoopOutput& out, const hal::Input& in) 
   s.backend_status = last_status_;
   s.last_fault_status = last_fault_status_;
   s.write_errors = write_errors_;
-  s.commands = commands_;
+  s.acked = acked_;
   s.pv_to_op = pv_to_op_summary_;
   copy_counters(*backend_, s);
   status_.publish(s);

@@ -2,6 +2,7 @@
 // status snapshot, once per scan, on the scan thread.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -53,7 +54,7 @@ class LoopRuntime {
   bool write_failed_ = false;
   std::uint64_t faults_ = 0;
   std::uint64_t write_errors_ = 0;
-  std::uint64_t commands_ = 0;
+  std::array<std::uint64_t, 2> acked_{};  // per Command::Source
   FaultKind last_fault_ = FaultKind::kNone;
   hal::Status last_status_ = hal::Status::kOk;
   hal::Status last_fault_status_ = hal::Status::kOk;

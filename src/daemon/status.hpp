@@ -53,8 +53,8 @@ struct LoopStatus {
   hal::Status backend_status = hal::Status::kOk;  ///< of the last read
   hal::Status last_fault_status = hal::Status::kOk;
   std::uint64_t write_errors = 0;
-  std::uint64_t commands = 0;  ///< sequence number of the last command applied
-  LatencySummary pv_to_op;     ///< PV sample time to OP written, ns
+  std::array<std::uint64_t, 2> acked{};  ///< last command applied, per Command::Source
+  LatencySummary pv_to_op;               ///< PV sample time to OP written, ns
   std::uint32_t counter_count = 0;
   std::array<hal::Counter, kMaxCounters> counters{};  ///< names point at static strings
 };

@@ -139,7 +139,17 @@ TEST(LoopRuntime, CommandsApplyOnTheNextScanAndAreAcknowledged) {
   r->apply(cmd, log);
   r->scan(100'000'000, log);
   const LoopStatus s = status(*r);
-  EXPECT_EQ(s.commands, 8u);
+  EXPECT_EQ(s.acked[0], 8u);  // socket
+  EXPECT_EQ(s.acked[1], 0u);  // reload: none yet
+  // A reload with a lower sequence number of its own does not move the socket's back.
+  cmd.kind = Command::Kind::kRetune;
+  cmd.source = Command::Source::kReload;
+  cmd.params = r->loop().params();
+  cmd.seq = 1;
+  r->apply(cmd, log);
+  r->scan(200'000'000, log);
+  EXPECT_EQ(status(*r).acked[0], 8u);
+  EXPECT_EQ(status(*r).acked[1], 1u);
   EXPECT_EQ(s.state, control::LoopState::kManual);
   EXPECT_EQ(s.op, 42.0);
 }
