@@ -14,6 +14,7 @@ and python3-numpy packages; no other dependency.
 """
 
 import argparse
+from types import SimpleNamespace
 import configparser
 import csv
 import json
@@ -497,19 +498,30 @@ def fig_signature(data: Path, ref: Path):
     return fig
 
 
-def _switch_figure(data: Path, name: str, fig_no: str):
+def _trace_figure(data: Path, name: str):
+    """The run of experiment `name`: its trace drawn on PV/OP/stem axes, the
+    compensation phases and HOLD shaded. Shared by the Fig. 3/4 and 7/10 plots."""
     folder = data / name
     summary = read_json(folder / "summary.json")
     run = find_run(summary, name, folder / "summary.json")
     tr = read_trace(folder / str(run.get("csv", f"{name}.csv")))
-    comp = compensator_name(name)
     windows = get(run, "windows", folder / "summary.json", list)
+    fig, axes = trace_axes()
+    plot_signals(*axes, tr)
+    phases = compensation_phases(tr, windows, compensator_name(name))
+    phase_handles = shade_phases(axes, phases, axes[0])
+    hold_handles = shade_states(axes, tr)
+    return SimpleNamespace(folder=folder, summary=summary, run=run, tr=tr, windows=windows, fig=fig,
+                           axes=axes, phases=phases, phase_handles=phase_handles,
+                           hold_handles=hold_handles)
 
-    fig, (ax_pv, ax_op, ax_stem) = trace_axes()
-    plot_signals(ax_pv, ax_op, ax_stem, tr)
-    phases = compensation_phases(tr, windows, comp)
-    phase_handles = shade_phases((ax_pv, ax_op, ax_stem), phases, ax_pv)
-    hold_handles = shade_states((ax_pv, ax_op, ax_stem), tr)
+
+def _switch_figure(data: Path, name: str, fig_no: str):
+    f = _trace_figure(data, name)
+    folder, summary, run, tr, windows = f.folder, f.summary, f.run, f.tr, f.windows
+    fig, (ax_pv, ax_op, ax_stem) = f.fig, f.axes
+    phases, phase_handles, hold_handles = f.phases, f.phase_handles, f.hold_handles
+    comp = compensator_name(name)
     switches = [a for a, _, kind, _ in phases if kind != "PI"]
     trans = blended_transform_factory(ax_stem.transData, ax_stem.transAxes)
     for t in switches:
@@ -540,18 +552,11 @@ def fig_cr(data: Path, ref: Path):
 
 
 def _schedule_figure(data: Path, name: str, fig_no: str):
-    folder = data / name
-    summary = read_json(folder / "summary.json")
-    run = find_run(summary, name, folder / "summary.json")
-    tr = read_trace(folder / str(run.get("csv", f"{name}.csv")))
+    f = _trace_figure(data, name)
+    folder, summary, run, tr, windows = f.folder, f.summary, f.run, f.tr, f.windows
+    fig, (ax_pv, ax_op, ax_stem) = f.fig, f.axes
+    phases, phase_handles, hold_handles = f.phases, f.phase_handles, f.hold_handles
     comp = compensator_name(name)
-    windows = get(run, "windows", folder / "summary.json", list)
-
-    fig, (ax_pv, ax_op, ax_stem) = trace_axes()
-    plot_signals(ax_pv, ax_op, ax_stem, tr)
-    phases = compensation_phases(tr, windows, comp)
-    phase_handles = shade_phases((ax_pv, ax_op, ax_stem), phases, ax_pv)
-    hold_handles = shade_states((ax_pv, ax_op, ax_stem), tr)
     view = view_mask(tr, windows)
     headroom(ax_pv, np.concatenate((tr["pv"][view], tr["sp"][view])), top=0.42)
     fit_ylim(ax_op, tr["op"][view])

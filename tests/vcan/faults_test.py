@@ -13,7 +13,6 @@ carries the loop state and the FAILSAFE flag):
      counters show the malformed ones.
 Exit 77 (skipped) without vcan.
 """
-import argparse
 import os
 import subprocess
 import sys
@@ -22,11 +21,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import vcan_lib as v  # noqa: E402
 
-ap = argparse.ArgumentParser()
-ap.add_argument("--stictiond", required=True)
-ap.add_argument("--plant", required=True)
-ap.add_argument("--config", required=True)
-a = ap.parse_args()
+a = v.args()
 v.require_vcan()
 
 wd = v.workdir()

@@ -7,7 +7,6 @@ frames/s at 100 ms, no gaps). Exit 77 (skipped) without vcan.
   tools/vcan-run -- /usr/bin/python3 tests/vcan/peers_test.py --stictiond B/src/daemon/stictiond \
       --plant B/sim/can_plant/stiction-plant --config config/can/closed-loop.ini
 """
-import argparse
 import os
 import subprocess
 import sys
@@ -16,11 +15,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import vcan_lib as v  # noqa: E402
 
-ap = argparse.ArgumentParser()
-ap.add_argument("--stictiond", required=True)
-ap.add_argument("--plant", required=True)
-ap.add_argument("--config", required=True)
-a = ap.parse_args()
+a = v.args()
 v.require_vcan()
 import can  # noqa: E402  (after the skip check: importing it is slow in the UML guest)
 

@@ -109,3 +109,13 @@ class Checks:
 
 def workdir():
     return tempfile.mkdtemp(prefix="stiction-vcan-")
+
+
+def args():
+    """The command line both daemon-level vcan scripts take."""
+    import argparse
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--stictiond", required=True)
+    ap.add_argument("--plant", required=True)
+    ap.add_argument("--config", required=True)
+    return ap.parse_args()
