@@ -19,8 +19,8 @@ std::string parse_value(Type type, const Range& range, const std::vector<std::st
       const bool unbounded = std::isinf(range.lo) && std::isinf(range.hi);
       if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() ||
           std::isnan(v) || (!std::isfinite(v) && !unbounded))
-        return "a number in " + to_text(range) + units;
-      if (!range.contains(v)) return "a number in " + to_text(range) + units;
+        return "a " + accepted_values(type, range, choices) + units;
+      if (!range.contains(v)) return "a " + accepted_values(type, range, choices) + units;
       out.real = v;
       return {};
     }
@@ -29,7 +29,7 @@ std::string parse_value(Type type, const Range& range, const std::vector<std::st
       const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
       if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() ||
           !range.contains(static_cast<double>(v)))
-        return "an integer in " + to_text(range) + units;
+        return "an " + accepted_values(type, range, choices) + units;
       out.integer = v;
       out.real = static_cast<double>(v);
       return {};
@@ -43,15 +43,31 @@ std::string parse_value(Type type, const Range& range, const std::vector<std::st
         out.boolean = false;
         return {};
       }
-      return "true or false";
+      return accepted_values(type, range, choices);
     case Type::kText:
       if (text.size() > kMaxTextLength)
-        return "text of at most " + std::to_string(kMaxTextLength) + " characters, found " +
-               std::to_string(text.size());
+        return accepted_values(type, range, choices) + ", found " + std::to_string(text.size());
       return {};
     case Type::kChoice: {
       for (const std::string& c : choices)
         if (c == text) return {};
+      return accepted_values(type, range, choices);
+    }
+  }
+  return "a valid value";
+}
+
+std::string accepted_values(Type type, const Range& range, const std::vector<std::string>& choices) {
+  switch (type) {
+    case Type::kReal:
+      return "number in " + to_text(range);
+    case Type::kInteger:
+      return "integer in " + to_text(range);
+    case Type::kBool:
+      return "true or false";
+    case Type::kText:
+      return "text of at most " + std::to_string(kMaxTextLength) + " characters";
+    case Type::kChoice: {
       std::string s = "one of: ";
       for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
       return s;

@@ -128,7 +128,12 @@ void apply_section(const Block<T>& block, const std::string& path, const IniSect
 
 // -- Presentation ----------------------------------------------------------------
 
-/// "real in [0, 100] %", "one of: pi, pi+knocker", ...
+/// What a key of this type accepts, without an article: "number in [0, 100]",
+/// "one of: pi, pi+knocker", "text of at most 160 characters". The one wording
+/// of the docs, the --print-config comments and parse_value's errors.
+std::string accepted_values(Type type, const Range& range, const std::vector<std::string>& choices);
+
+/// accepted_values() of a key.
 template <class T>
 std::string describe(const Key<T>& k);
 
@@ -282,22 +287,7 @@ Key<T> choice(std::string_view name, std::vector<std::pair<std::string, E>> opti
 
 template <class T>
 std::string describe(const Key<T>& k) {
-  switch (k.type) {
-    case Type::kReal:
-      return "number in " + to_text(k.range);
-    case Type::kInteger:
-      return "integer in " + to_text(k.range);
-    case Type::kBool:
-      return "true or false";
-    case Type::kText:
-      return "text of at most " + std::to_string(kMaxTextLength) + " characters";
-    case Type::kChoice: {
-      std::string s = "one of: ";
-      for (std::size_t i = 0; i < k.choices.size(); ++i) s += (i ? ", " : "") + k.choices[i];
-      return s;
-    }
-  }
-  return "";
+  return accepted_values(k.type, k.range, k.choices);
 }
 
 template <class T>

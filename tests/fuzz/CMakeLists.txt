@@ -41,8 +41,7 @@ function(stiction_fuzz name)
     set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
   endif()
   add_test(NAME fuzz_${name}
-           COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1/corpus\" && shift && if setarch -R true 2>/dev/null; then exec setarch -R \"$@\"; else exec \"$@\"; fi"
-                   sh ${work} $<TARGET_FILE:${exe}> -runs=${F_RUNS} -seed=1 -reload=0
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz_test.sh ${work} $<TARGET_FILE:${exe}> -runs=${F_RUNS} -seed=1 -reload=0
                    -max_total_time=${STICTION_FUZZ_MAX_SECONDS} -timeout=10 -rss_limit_mb=2048
                    -print_final_stats=1 -artifact_prefix=${work}/ ${dict} ${work}/corpus
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
