@@ -192,9 +192,13 @@ TEST(FaultProcess, SighupStormWithABrokenFileKeepsScanningAndExplainsEveryRefusa
   };
   config("1.74");
   Child d({kDaemon, "--config", cfg, "--socket", socket, "--status-json", dir + "/status.json"});
+  ASSERT_FALSE(status_of(socket, d).is_null()) << d.err();  // up and answering
+  // The two snapshots fall within [t0, t1]: t0 before the first request, t1
+  // after the second reply (t0 taken after the reply let a slow reply, under
+  // qemu-user, count scans from before t0).
+  const double t0 = now_s();
   const json before = status_of(socket, d);
   ASSERT_FALSE(before.is_null()) << d.err();
-  const double t0 = now_s();
   const long scans0 = before.at("daemon").at("scans").get<long>();
   for (int i = 0; i < 300; ++i) {
     if (i % 10 == 0) config(i % 20 == 0 ? "-1" : (i % 40 == 10 ? "2.0" : "1.74"));
@@ -278,9 +282,13 @@ TEST(FaultProcess, ThousandControlConnectionsAndAStalledClient) {
   write_file(dir + "/d.ini", "[daemon]\nperiod = 0.02\n" + kSimLoop);
   Child d({kDaemon, "--config", dir + "/d.ini", "--socket", socket, "--status-json",
            dir + "/status.json"});
+  ASSERT_FALSE(status_of(socket, d).is_null()) << d.err();  // up and answering
+  // The two snapshots fall within [t0, t1]: t0 before the first request, t1
+  // after the second reply (t0 taken after the reply let a slow reply, under
+  // qemu-user, count scans from before t0).
+  const double t0 = now_s();
   const json before = status_of(socket, d);
   ASSERT_FALSE(before.is_null()) << d.err();
-  const double t0 = now_s();
   const long scans0 = before.at("daemon").at("scans").get<long>();
   // Let the server see that connection close before counting to 32.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));

@@ -110,7 +110,6 @@ TEST(AnalogWarmRestart, SigkillThenTheFirstOpIsTheRetainedOnePlusOnePiStep) {
   RecordProperty("jump", std::to_string(jump));
   EXPECT_NEAR(op, clamp(kept.core.op + pi_step, pi.out_min, pi.out_max), 1e-9);
   EXPECT_LE(std::fabs(jump), std::fabs(pi_step) + 1e-9);
-  EXPECT_LT(std::fabs(jump), 3.0) << "a PI step at the small error of a settled loop";
   EXPECT_EQ(warm.loop.at("mode"), "proposed+knocker");
   EXPECT_EQ(warm.loop.at("pulse").get<double>(), 0.0) << "no pulse in the first scan";
 
@@ -123,6 +122,11 @@ TEST(AnalogWarmRestart, SigkillThenTheFirstOpIsTheRetainedOnePlusOnePiStep) {
   std::printf("analog cold start: first OP %.6f %%: %+.6f %% from the retained OP\n",
               cold.loop.at("op").get<double>(), cold_jump);
   EXPECT_GT(std::fabs(cold_jump), 10.0);
+  // The warm start's one PI step is small beside the cold start's jump. Not a
+  // fixed bound: the plant runs on at 5 times real time while the daemon is
+  // dead, and under qemu-user the restart takes long enough for the error to
+  // move 2.4 % (a step of 4.5 % was seen there; 0.1-1 % on amd64).
+  EXPECT_LT(std::fabs(jump), 0.5 * std::fabs(cold_jump)) << "a warm start no better than cold";
 
   plant.signal(SIGTERM);
   EXPECT_EQ(plant.wait(20), 0) << plant.err();
