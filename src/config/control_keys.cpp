@@ -133,6 +133,11 @@ B banded_block() {
               "(set-point steps, disturbances)",
               [](auto& p) -> auto& { return p.banded.rearm_sigmas; }),
           real<LoopParams>(
+              "offset_sigmas", "", closed(0.1, 20), kLive,
+              "leave HOLD after n_r scans with the mean error of the HOLD beyond offset_sigmas * "
+              "sigma (checked from tp on)",
+              [](auto& p) -> auto& { return p.banded.offset_sigmas; }),
+          real<LoopParams>(
               "noise_window", "s", open_closed(0, 1e5), kLive,
               "span of the noise estimate (median absolute second difference of e), 8 to 1024 "
               "scans, whole scans",

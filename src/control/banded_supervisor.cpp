@@ -16,6 +16,8 @@ ParamIssue BandedParams::validate(double ts) const noexcept {
     return {"band_min", "band_min must be in [0, 100] %"};
   if (!(rearm_sigmas >= 1.0 && rearm_sigmas <= 100.0))
     return {"rearm_sigmas", "rearm_sigmas must be in [1, 100]"};
+  if (!(offset_sigmas >= 0.1 && offset_sigmas <= 20.0))
+    return {"offset_sigmas", "offset_sigmas must be in [0.1, 20]"};
   return noise.validate(ts);
 }
 
@@ -53,10 +55,13 @@ void BandedSupervisor::retune(const SupervisorParams& common, const BandedParams
   }
 }
 
-SupervisorOutput BandedSupervisor::step(double e) noexcept {
-  SupervisorOutput out{state_, false, false};
-  if (!std::isfinite(e)) return out;
+void BandedSupervisor::engage() noexcept {
+  state_ = SupervisorState::kCompensating;
+  out_ = 0;
+  fast_ = 0;
+}
 
+void BandedSupervisor::update(double e) noexcept {
   const double ef = filter_.step(e);
   d_ = (ef - ef_last_) / ts_;
   ef_last_ = ef;
@@ -64,20 +69,44 @@ SupervisorOutput BandedSupervisor::step(double e) noexcept {
   sigma_ = noise_.sigma();
   band_ = std::max(b_.band_sigmas * sigma_, b_.band_min);
   exit_ = std::max(b_.exit_sigmas * sigma_, b_.band_min * b_.exit_sigmas / b_.band_sigmas);
-
   if (state_ == SupervisorState::kCompensating) {
     calm_ = std::fabs(d_) < p_.delta1 ? calm_ + 1 : 0;
     in_band_ = std::fabs(ef) <= band_ ? in_band_ + 1 : 0;
+  }
+}
+
+void BandedSupervisor::observe(double e) noexcept {
+  if (!std::isfinite(e)) return;
+  state_ = SupervisorState::kCompensating;  // watching never holds
+  update(e);
+}
+
+SupervisorOutput BandedSupervisor::step(double e) noexcept {
+  SupervisorOutput out{state_, false, false};
+  if (!std::isfinite(e)) return out;
+
+  update(e);
+  const double ef = filter_.output();
+  if (state_ == SupervisorState::kCompensating) {
     if (calm_ >= np_ && in_band_ >= np_ && noise_.ready()) {
       state_ = SupervisorState::kHold;
       out_ = 0;
       fast_ = 0;
+      off_ = 0;
+      held_n_ = 0;
+      held_sum_ = 0.0;
       out.entered_hold = true;
     }
   } else {
     out_ = std::fabs(ef) > exit_ ? out_ + 1 : 0;
     fast_ = std::fabs(e) >= band_ + b_.rearm_sigmas * sigma_ ? fast_ + 1 : 0;
-    if (out_ >= p_.n_r || fast_ >= p_.n_r) {
+    held_sum_ += e;
+    ++held_n_;
+    // The floor scales with band_min as the exit band's does (a noise-free PV).
+    const double offset =
+        std::max(b_.offset_sigmas * sigma_, b_.band_min * b_.offset_sigmas / b_.band_sigmas);
+    off_ = held_n_ >= np_ && std::fabs(held_sum_) > offset * held_n_ ? off_ + 1 : 0;
+    if (out_ >= p_.n_r || fast_ >= p_.n_r || off_ >= p_.n_r) {
       state_ = SupervisorState::kCompensating;
       calm_ = 0;
       in_band_ = 0;

@@ -13,15 +13,24 @@ namespace stiction::control {
 /// delta1, TP, N_R and the error-filter cutoff; delta2_margin and delta2_min are
 /// not used.
 struct BandedParams {
-  // Defaults from a sweep on the Table 3 grid (30 noise realizations per J):
+  // Bands from a sweep on the Table 3 grid (30 noise realizations per J):
   // against 1 / 1.5 / 4 they halve the reversals (VR 0.36 -> 0.24 of PI +
   // Knocker's) at the same IAE (0.71 -> 0.72): a band of 1 sigma rejected
-  // most landings the noise alone could explain.
+  // most landings the noise alone could explain. With observe()/engage() and
+  // offset_sigmas the Table 3 medians are IAE 0.62 / 0.57 and VR 0.23 / 0.22
+  // (10 / 30 realizations); bands of 1.5 / 2 or 1 / 1.5 do no better.
   double band_sigmas = 2.0;   ///< entry band = band_sigmas * sigma (measured noise); [0.1, 10]
   double exit_sigmas = 2.5;   ///< exit band = exit_sigmas * sigma; [band_sigmas, 20]
   double band_min = 0.02;     ///< floor on the entry band, %; [0, 100]; quantised or noise-free PV
   double rearm_sigmas = 2.0;  ///< fast re-arm at |e| >= entry band + rearm_sigmas sigma; [1, 100]
-  NoiseSigmaParams noise;     ///< window of the noise estimate (key noise_window, s)
+  // offset_sigmas 1.25: a held offset of 1.25 sigma leaves mean |e| = 1.35 sigma
+  // (0.27 % at sigma 0.2 %). The exit band alone (2.5 sigma on ef, which keeps
+  // ~0.15 sigma of ripple) let holds 0.3-0.45 % off set point stand: the
+  // set-point run broke its 0.3 % mean |e| per HOLD on 15 of 30 noise seeds
+  // (20 with observe()), on none with this test.
+  /// HOLD ends once its mean e exceeds offset_sigmas sigma; [0.1, 20]
+  double offset_sigmas = 1.25;
+  NoiseSigmaParams noise;  ///< window of the noise estimate (key noise_window, s)
 
   [[nodiscard]] ParamIssue validate(double ts) const noexcept;
 };
@@ -50,16 +59,29 @@ struct BandedParams {
 /// held valve position leaves a mean error the noise does not explain; the
 /// hysteresis B_out > B_in keeps a good hold from ending on the ripple of ef),
 /// or on the N_R-th consecutive scan with |e| >= B_in + rearm_sigmas sigma (a
-/// set-point step or a disturbance, seen without the filter's lag). The calm
-/// window then restarts empty.
+/// set-point step or a disturbance, seen without the filter's lag), or, once
+/// the HOLD has lasted N_P scans, on the N_R-th consecutive scan with the mean
+/// of e since HOLD began beyond max(offset_sigmas sigma, band_min offset_sigmas
+/// / band_sigmas): the held offset, its noise averaged down to sigma / sqrt(n),
+/// can be judged tighter than ef can without ending good holds on ripple. The
+/// calm window then restarts empty.
 ///
 /// The filter and the noise estimate run in both states; the noise estimate
-/// survives reset() (the noise does not change with the mode), so the first
-/// HOLD after the loop first enters a banded mode comes at least one noise
-/// window later. A non-finite e is ignored: state, windows and counters stay.
-/// step() is O(noise window) (the median is taken every scan: about 1.3 us for
-/// a 200-scan window on a 2-core x86 box, against 0.06 us for the paper's
-/// supervisor), never allocates and never throws.
+/// survives reset() (the noise does not change with the mode). Outside a
+/// banded mode the loop may feed observe(), which runs the filter, the noise
+/// estimate and the calm and band windows without ever holding; engage() then
+/// starts COMPENSATING on those windows, so a banded mode switched on while
+/// the valve already sits still within the noise band of set point holds on
+/// its first scan instead of knocking the valve off a good position (on the
+/// Table 3 grid the PI phase before 300 s often leaves the stem stuck within
+/// 0.1 % of it). After reset() the first HOLD comes at least TP, or one noise
+/// window if the estimate is not yet ready, later.
+///
+/// A non-finite e is ignored: state, windows and counters stay. step() and
+/// observe() are O(noise window) (the median is taken every scan: about 1.3 us
+/// for a 200-scan window on a 2-core x86 box, against 0.06 us for the paper's
+/// supervisor; the loop pays it in every mode, since it observes outside the
+/// banded ones), never allocate and never throw.
 class BandedSupervisor {
  public:
   /// Precondition: !common.validate(ts) && !banded.validate(ts).
@@ -69,7 +91,18 @@ class BandedSupervisor {
   /// steady state at e. The noise estimate is kept.
   void reset(double e) noexcept;
 
+  /// Enter COMPENSATING keeping the filter, the noise estimate and the calm and
+  /// band windows as observe() left them: HOLD may come on the next step().
+  /// Precondition: observe() was called on every scan since the loop last
+  /// stepped this supervisor or reset it (else the windows describe a gap).
+  void engage() noexcept;
+
   SupervisorOutput step(double e) noexcept;
+
+  /// One scan outside a banded mode: filter, noise estimate and the calm and
+  /// band windows as step() in COMPENSATING, with no state change (O(noise
+  /// window), as step()). A non-finite e is ignored.
+  void observe(double e) noexcept;
 
   /// Retune (thresholds, window, filter, bands). The windows restart if TP
   /// changed, the noise estimate if its window did.
@@ -92,16 +125,22 @@ class BandedSupervisor {
   int np_;  // calm window in scans
   ButterworthLowpass filter_;
   NoiseSigmaEstimator noise_;
+  // Filter, noise estimate, bands and the COMPENSATING windows for one finite e.
+  void update(double e) noexcept;
+
   SupervisorState state_ = SupervisorState::kCompensating;
   double ef_last_ = 0.0;
   double d_ = 0.0;
   double sigma_ = 0.0;
   double band_ = 0.0;
   double exit_ = 0.0;
-  int calm_ = 0;     // consecutive COMPENSATING scans with |d| < delta1
-  int in_band_ = 0;  // consecutive COMPENSATING scans with |ef| <= B_in
-  int out_ = 0;      // consecutive HOLD scans with |ef| > B_out
-  int fast_ = 0;     // consecutive HOLD scans with |e| >= B_in + rearm_sigmas sigma
+  int calm_ = 0;           // consecutive COMPENSATING scans with |d| < delta1
+  int in_band_ = 0;        // consecutive COMPENSATING scans with |ef| <= B_in
+  int out_ = 0;            // consecutive HOLD scans with |ef| > B_out
+  int fast_ = 0;           // consecutive HOLD scans with |e| >= B_in + rearm_sigmas sigma
+  int off_ = 0;            // consecutive HOLD scans with |mean e of the HOLD| > offset_sigmas sigma
+  int held_n_ = 0;         // scans of this HOLD
+  double held_sum_ = 0.0;  // sum of e over them
 };
 
 }  // namespace stiction::control

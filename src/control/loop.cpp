@@ -141,6 +141,7 @@ bool Loop::restore(const RetainedLoop& r) noexcept {
   mode_pending_ = true;
   state_ = mode_ == Mode::kManual ? LoopState::kManual : LoopState::kPi;
   good_scans_ = 0;
+  banded_watched_ = false;  // a warm restart is a gap: a banded mode starts afresh
   return true;
 }
 
@@ -190,6 +191,9 @@ LoopOutput Loop::step(const LoopInput& in) noexcept {
     return finish(in, kNaN, pi_.track(failsafe_op_, kNaN), 0.0);
   }
 
+  // Only an unbroken run of observe() calls up to the last scan lets a banded
+  // mode start on the windows it built (every early return below breaks it).
+  const bool watched = std::exchange(banded_watched_, false);
   const double e = in.sp - in.pv;
   if (state_ == LoopState::kFailsafe) {
     ++good_scans_;
@@ -207,10 +211,17 @@ LoopOutput Loop::step(const LoopInput& in) noexcept {
   bool arm = std::exchange(mode_pending_, false);
   if (arm && is_banded(mode_)) {
     banded_.retune(with_cutoff(p_, f_measured_), p_.banded);
-    banded_.reset(e);
+    if (watched)
+      banded_.engage();  // a valve already still on set point is held, not knocked off
+    else
+      banded_.reset(e);
   } else if (arm && is_supervised(mode_)) {
     supervisor_.retune(with_cutoff(p_, f_measured_));
     supervisor_.reset(e);
+  }
+  if (!is_banded(mode_)) {
+    banded_.observe(e);
+    banded_watched_ = true;
   }
   if (arm && (mode_ == Mode::kPi || mode_ == Mode::kAuto)) detector_.reset();
 
@@ -225,7 +236,11 @@ LoopOutput Loop::step(const LoopInput& in) noexcept {
     case Mode::kAuto:  // commissioning::AutoLoop maps auto to the mode it needs
       uc = pi_.step(e);
       detector_.step(e);
-      if (detector_.oscillating()) f_measured_ = detector_.frequency_hz();
+      if (detector_.oscillating() && detector_.frequency_hz() != f_measured_) {
+        f_measured_ = detector_.frequency_hz();
+        // The banded supervisor watches with the filter it will hold with.
+        banded_.retune(with_cutoff(p_, f_measured_), p_.banded);
+      }
       state_ = LoopState::kPi;
       break;
     case Mode::kPiKnocker:

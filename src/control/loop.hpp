@@ -94,6 +94,11 @@ struct LoopOutput {
 /// with the filtered error inside the measured noise band); all else is the same.
 /// - Mode changes are bumpless: the PI keeps (or tracks) its output; a pulse
 ///   generator is armed at the current uc; a supervised mode starts COMPENSATING.
+///   The banded supervisor observes every good scan in the other modes
+///   (BandedSupervisor::observe), so a banded mode entered straight from one
+///   starts on its calm and band windows and holds at once if the valve is
+///   already still within the noise band of set point; after a gap (FAILSAFE,
+///   an uncertain PV, a banded mode) it starts with empty windows.
 /// - The oscillation detector runs in "pi"; with f_osc = 0 its latest regular
 ///   period sets the error filter (fc = fc_ratio f_osc) when a supervised mode
 ///   starts, else f_osc_fallback does.
@@ -173,7 +178,8 @@ class Loop {
   double op_ = 0.0;
   double held_uc_ = 0.0;
   double f_measured_ = 0.0;
-  long good_scans_ = 0;  // consecutive good scans while in FAILSAFE
+  long good_scans_ = 0;          // consecutive good scans while in FAILSAFE
+  bool banded_watched_ = false;  // the last scan fed banded_.observe() (no gap since)
   double failsafe_op_ = 0.0;
 };
 

@@ -23,6 +23,7 @@ BandedParams banded(double noise_window = 8 * kTs) {
   b.exit_sigmas = 1.5;
   b.band_min = 0.02;
   b.rearm_sigmas = 4.0;
+  b.offset_sigmas = 20.0;  // off: the tests of the bands alone
   b.noise.window = noise_window;
   return b;
 }
@@ -48,6 +49,9 @@ TEST(BandedSupervisor, ValidatesItsBands) {
   b = banded();
   b.rearm_sigmas = 0.5;
   EXPECT_STREQ(b.validate(kTs).key, "rearm_sigmas");
+  b = banded();
+  b.offset_sigmas = 0.05;
+  EXPECT_STREQ(b.validate(kTs).key, "offset_sigmas");
   b = banded(0.33);  // not a whole number of scans
   EXPECT_STREQ(b.validate(kTs).key, "noise_window");
 }
@@ -179,6 +183,46 @@ TEST(BandedSupervisor, TheNoiseEstimateSurvivesReset) {
   for (int k = 1; k <= 100 && entered < 0; ++k)
     if (s.step(noisy(0.0, 101 + k)).entered_hold) entered = k;
   EXPECT_EQ(entered, kNp);  // no second wait for the noise window
+}
+
+TEST(BandedSupervisor, AHeldOffsetBeyondOffsetSigmasEndsTheHoldAfterTpAndNr) {
+  // 0.3 % = 1.24 sigma, inside the exit band (1.5 sigma): held for good by the
+  // bands, ended by the mean of the HOLD once it spans N_P scans.
+  BandedParams b = banded();
+  b.offset_sigmas = 1.0;
+  BandedSupervisor s(kCommon, b, kTs);
+  s.reset(0.0);
+  int k = 1;
+  for (; k <= kNp; ++k) s.step(noisy(0.0, k));
+  ASSERT_EQ(s.state(), SupervisorState::kHold);
+  int left = -1;
+  for (int i = 1; i <= 200 && left < 0; ++i, ++k)
+    if (s.step(noisy(0.3, k)).left_hold) left = i;
+  EXPECT_EQ(left, kNp + 4 - 1);
+  // 0.2 % = 0.83 sigma stays held.
+  b.offset_sigmas = 1.0;
+  BandedSupervisor t(kCommon, b, kTs);
+  t.reset(0.0);
+  for (k = 1; k <= kNp; ++k) t.step(noisy(0.0, k));
+  ASSERT_EQ(t.state(), SupervisorState::kHold);
+  for (int i = 0; i < 2000; ++i, ++k)
+    ASSERT_EQ(t.step(noisy(0.2, k)).state, SupervisorState::kHold) << "scan " << k;
+}
+
+TEST(BandedSupervisor, ObservedWindowsLetEngageHoldOnTheFirstScan) {
+  BandedSupervisor s(kCommon, banded(), kTs);
+  s.reset(0.0);
+  int k = 1;
+  for (; k <= 2 * kNp; ++k) s.observe(noisy(0.0, k));
+  EXPECT_EQ(s.state(), SupervisorState::kCompensating);  // watching never holds
+  s.engage();
+  EXPECT_TRUE(s.step(noisy(0.0, k)).entered_hold);
+  // reset() instead starts the windows empty: a full TP again.
+  s.reset(0.0);
+  int entered = -1;
+  for (int i = 1; i <= 100 && entered < 0; ++i)
+    if (s.step(noisy(0.0, ++k)).entered_hold) entered = i;
+  EXPECT_EQ(entered, kNp);
 }
 
 TEST(BandedSupervisor, NonFiniteErrorChangesNothing) {

@@ -112,6 +112,29 @@ TEST(Loop, BandedHoldsOnlyNearSetPointAndFreezesTheSameWay) {
   EXPECT_EQ(near.step({55.0, 50.0}).state, LoopState::kCompensating);
 }
 
+TEST(Loop, BandedEnteredFromPiOnAStillValveAtSetPointHoldsAtOnce) {
+  // The banded supervisor watches the PI scans: after 300 of them 0.01 % off
+  // set point (noise window and calm window full) the banded mode holds on its
+  // first scan, with no pulse. One uncertain scan is a gap: the mode then
+  // starts on empty windows and holds a full TP (40 scans) later.
+  LoopParams p = paper();
+  Loop direct(p, Mode::kPi), gap(p, Mode::kPi);
+  for (int k = 0; k < 300; ++k) {
+    direct.step({50.0, 49.99});
+    gap.step({50.0, 49.99});
+  }
+  direct.set_mode(Mode::kBandedKnocker);
+  const LoopOutput out = direct.step({50.0, 49.99});
+  EXPECT_EQ(out.state, LoopState::kHold);
+  EXPECT_EQ(out.pulse, 0.0);
+  gap.step({50.0, 49.99, PvQuality::kUncertain});
+  gap.set_mode(Mode::kBandedKnocker);
+  int k = 1;
+  for (; k < 100 && gap.step({50.0, 49.99}).state != LoopState::kHold; ++k) {
+  }
+  EXPECT_EQ(k, 40);
+}
+
 TEST(Loop, FailsafeHoldsLastOpAndRecoversBumplessly) {
   Loop loop(paper(), Mode::kPi);
   LoopOutput out{};
