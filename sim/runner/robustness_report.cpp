@@ -1,6 +1,7 @@
 #include "sim/runner/robustness_report.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -85,16 +86,15 @@ Table read_table(const fs::path& path) {
   int line = 1;
   for (std::string row; std::getline(in, row);) {
     ++line;
+    // from_chars into size_t itself: on a 32-bit target a wider parse would
+    // have to be narrowed, and a point past SIZE_MAX is out of range, not wrapped.
     std::size_t point = 0;
-    const auto comma = row.find(',');
-    try {
-      std::size_t used = 0;
-      point = std::stoull(row.substr(0, comma), &used);
-      if (used != comma) throw std::invalid_argument("point");
-    } catch (const std::exception&) {
+    const std::size_t comma = row.find(',');
+    const char* end = row.data() + (comma == std::string::npos ? row.size() : comma);
+    const auto [ptr, ec] = std::from_chars(row.data(), end, point);
+    if (ec != std::errc() || ptr != end || comma == std::string::npos)
       throw std::runtime_error(path.string() + ":" + std::to_string(line) +
                                ": a row starting with its grid point");
-    }
     t.rows.emplace_back(point, row);
   }
   return t;
