@@ -38,9 +38,20 @@ void NoiseSigmaEstimator::retune(const NoiseSigmaParams& params) noexcept {
 void NoiseSigmaEstimator::push(double e) noexcept {
   if (!std::isfinite(e)) return;
   if (seen_ == 2) {
-    abs_r_[static_cast<std::size_t>(head_)] = std::fabs(e - 2.0 * e1_ + e2_);
+    const auto held = sorted_.begin() + count_;
+    double& slot = abs_r_[static_cast<std::size_t>(head_)];
+    if (count_ == n_) {  // the oldest residual leaves the sorted copy
+      const auto old = std::lower_bound(sorted_.begin(), held, slot);
+      std::copy(old + 1, held, old);
+    } else {
+      ++count_;
+    }
+    slot = std::fabs(e - 2.0 * e1_ + e2_);
+    const auto last = sorted_.begin() + (count_ - 1);  // the held ones, less the leaver
+    const auto at = std::upper_bound(sorted_.begin(), last, slot);
+    std::copy_backward(at, last, last + 1);
+    *at = slot;
     head_ = (head_ + 1) % n_;
-    count_ = std::min(count_ + 1, n_);
   } else {
     ++seen_;
   }
@@ -48,16 +59,11 @@ void NoiseSigmaEstimator::push(double e) noexcept {
   e1_ = e;
 }
 
-double NoiseSigmaEstimator::sigma() noexcept {
+double NoiseSigmaEstimator::sigma() const noexcept {
   if (count_ == 0) return 0.0;
-  // With count_ < n_ the ring has been filled from slot 0 on, so slots
-  // [0, count_) are exactly the residuals held.
   const auto n = static_cast<std::size_t>(count_);
-  std::copy_n(abs_r_.begin(), n, scratch_.begin());
-  const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(n / 2);
-  std::nth_element(scratch_.begin(), mid, scratch_.begin() + static_cast<std::ptrdiff_t>(n));
-  double median = *mid;
-  if (n % 2 == 0) median = 0.5 * (median + *std::max_element(scratch_.begin(), mid));
+  double median = sorted_[n / 2];
+  if (n % 2 == 0) median = 0.5 * (median + sorted_[n / 2 - 1]);
   return kMadToSigma * median;
 }
 

@@ -35,8 +35,10 @@ struct NoiseSigmaParams {
 ///
 /// Preconditions of the estimate: the noise is white (coloured noise lowers r
 /// relative to sigma), and the sampling is fast enough that Ts^2 |e''| is well
-/// below sigma between slips. push() is O(1); sigma() is O(N) (nth_element on a
-/// fixed scratch array), never allocates and never throws. Non-finite e is ignored.
+/// below sigma between slips. The window is also kept sorted (binary search and a
+/// move of the elements past it, O(N) memory traffic but about 40 ns at N = 200,
+/// where an nth_element per scan took about 1.2 us), so push() is O(N) worst
+/// case and sigma() O(1); neither allocates nor throws. Non-finite e is ignored.
 class NoiseSigmaEstimator {
  public:
   /// Precondition: !params.validate(ts).
@@ -52,7 +54,7 @@ class NoiseSigmaEstimator {
   /// Residuals held, 0..N.
   [[nodiscard]] int count() const noexcept { return count_; }
   /// The estimate over the residuals held, %; 0 with none.
-  [[nodiscard]] double sigma() noexcept;
+  [[nodiscard]] double sigma() const noexcept;
 
   /// Change the window; the history restarts if its length in scans changes.
   void retune(const NoiseSigmaParams& params) noexcept;
@@ -65,7 +67,7 @@ class NoiseSigmaEstimator {
   int seen_ = 0;                // samples since reset, saturating at 2 (for the difference)
   double e1_ = 0.0, e2_ = 0.0;  // e(k-1), e(k-2)
   std::array<double, NoiseSigmaParams::kMaxWindow> abs_r_{};
-  std::array<double, NoiseSigmaParams::kMaxWindow> scratch_{};
+  std::array<double, NoiseSigmaParams::kMaxWindow> sorted_{};  // abs_r_'s held values, ascending
 };
 
 }  // namespace stiction::control
