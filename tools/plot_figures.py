@@ -892,7 +892,7 @@ def fig_setpoint_banded(data: Path, ref: Path):
         trans = blended_transform_factory(ax.transData, ax.transAxes)
         for h in run.get("holds", []):
             a, b = float(get(h, "start", spath)), float(get(h, "end", spath))
-            if b - a < 1.0:
+            if b - a < 5.0:  # a short probe the band rejected: unlabelled (boxes would overlap)
                 continue
             ax.text((a + b) / 2, 0.04, f"|e| {float(get(h, 'mean_abs_e', spath)):.2f}\n"
                     f"off {float(get(h, 'mean_e', spath)):+.2f}", transform=trans, ha="center",
@@ -914,7 +914,7 @@ def fig_setpoint_banded(data: Path, ref: Path):
     side_legend(ax_stem)
     fig.suptitle("Fig. 13 beyond the paper: the same set-point run under the paper's supervisor "
                  "and the banded one\n(boxes: mean |SP − PV| and held offset SP − PV, %, of each "
-                 "HOLD at its set point)")
+                 "HOLD of 5 s or more at its set point)")
     fig.tight_layout()
     return fig
 
@@ -960,7 +960,7 @@ def fig_table3_beyond(data: Path, ref: Path):
         jk, iae_k = series("pi_knocker", "iae")
         _, vr_k = series("pi_knocker", "vr")
         top = 1.25
-        offsets = {"proposed_knocker": (6, 8), "proposed_cr": (6, 8), "banded_knocker": (6, -14),
+        offsets = {"proposed_knocker": (6, 8), "proposed_cr": (6, 8), "banded_knocker": (6, 6),
                    "banded_cr": (6, -14), "pi_cr": (6, 2)}
         for scheme in present:
             j, iae = series(scheme, "iae")

@@ -138,8 +138,8 @@ TEST_F(BeyondTable3, BandedCutsIaeBelowTheKnockerWithAFractionOfItsReversals) {
     RecordProperty("J" + std::to_string(j) + "_banded_vr_ratio", std::to_string(vr.back()));
   }
   // On the full grid (10 realizations) the event-integrated plant gives IAE
-  // 0.64-0.81 and VR 0.22-0.67 of PI + Knocker's per J, medians 0.77 and 0.47;
-  // this reduced grid scatters more (VR 0.82 at J = 6 on these 8 realizations).
+  // 0.55-0.68 and VR 0.21-0.33 of PI + Knocker's per J, medians 0.62 and 0.23;
+  // this reduced grid (8 realizations) gives IAE 0.54-0.61 and VR 0.14-0.24.
   EXPECT_LT(median(iae), 0.85);
   EXPECT_LT(median(vr), 0.6);
 }
