@@ -78,10 +78,9 @@ struct BandedParams {
 /// window if the estimate is not yet ready, later.
 ///
 /// A non-finite e is ignored: state, windows and counters stay. step() and
-/// observe() are O(noise window) (the median is taken every scan: about 1.3 us
-/// for a 200-scan window on a 2-core x86 box, against 0.06 us for the paper's
-/// supervisor; the loop pays it in every mode, since it observes outside the
-/// banded ones), never allocate and never throw.
+/// observe() are O(noise window) in memory moves (the noise estimate keeps its
+/// window sorted: Loop::step takes about 0.2 us in every mode on a loaded 2-core
+/// x86 box, where a median per scan took 1.4 us), never allocate and never throw.
 class BandedSupervisor {
  public:
   /// Precondition: !common.validate(ts) && !banded.validate(ts).

@@ -61,26 +61,14 @@ suite=$(. /etc/os-release && echo "${VERSION_CODENAME:-}")
 [[ -n $suite ]] || die "no VERSION_CODENAME in /etc/os-release"
 arch=$(dpkg --print-architecture)
 
-# This machine's mirror: the first deb URI serving $suite main (deb822 or one-line sources).
+# This machine's mirror: the first archive serving $suite main, as apt itself
+# read it from the .list and deb822 .sources files (its lists: apt-get update).
 find_mirror() {
-  local f
-  for f in /etc/apt/sources.list.d/*.sources; do
-    [[ -f $f ]] || continue
-    awk -v suite="$suite" '
-      function flush() { if (types ~ /(^| )deb( |$)/ && suites ~ "(^| )" suite "( |$)" && uri != "") { print uri; found = 1; exit } types = suites = uri = "" }
-      /^[[:space:]]*$/ { flush(); next }
-      /^Types:/ { sub(/^Types:[[:space:]]*/, ""); types = $0 }
-      /^Suites:/ { sub(/^Suites:[[:space:]]*/, ""); suites = $0 }
-      /^URIs:/ { uri = $2 }
-      END { if (!found) flush() }' "$f"
-  done
-  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
-    [[ -f $f ]] || continue
-    awk -v suite="$suite" '$1 == "deb" && $0 !~ /\[/ && $3 == suite { print $2 } $1 == "deb" && $2 ~ /^\[/ { for (i = 3; i <= NF; i++) if ($i !~ /\]$/ && $(i + 1) == suite) { print $i; break } }' "$f"
-  done
+  apt-get indextargets --format '$(REPO_URI) $(RELEASE) $(COMPONENT)' 'Created-By: Packages' |
+    awk -v suite="$suite" '!found && $2 == suite && $3 == "main" { sub(/\/$/, "", $1); print $1; found = 1 }'
 }
 mirror=${STICTION_DEPLOY_MIRROR:-$(find_mirror | head -1)}
-[[ -n $mirror ]] || die "no apt mirror for $suite in /etc/apt/sources.list*; set STICTION_DEPLOY_MIRROR"
+[[ -n $mirror ]] || die "apt lists no mirror for $suite main (apt-get update?); set STICTION_DEPLOY_MIRROR"
 
 # --- the package ---------------------------------------------------------------
 work=$build/deploy-test
