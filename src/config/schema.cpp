@@ -57,7 +57,8 @@ std::string parse_value(Type type, const Range& range, const std::vector<std::st
   return "a valid value";
 }
 
-std::string accepted_values(Type type, const Range& range, const std::vector<std::string>& choices) {
+std::string accepted_values(Type type, const Range& range,
+                            const std::vector<std::string>& choices) {
   switch (type) {
     case Type::kReal:
       return "number in " + to_text(range);
