@@ -429,6 +429,15 @@ void apply(const IniFile& file, const IniSection& s, Experiment& e, ConfigErrors
 }
 
 void check_schedules(const Experiment& e, const IniFile& file, ConfigErrors& errors) {
+  // The name becomes DIR/<name>.csv: empty (`name = ; comment`) or with a
+  // slash it would name no file or one outside DIR. (A missing name is the
+  // required-key error already.)
+  const IniSection* ex = file.find("experiment");
+  if (ex != nullptr && ex->find("name") != nullptr &&
+      (e.spec.name.empty() || e.spec.name.find('/') != std::string::npos))
+    errors.push_back(error_at(file, "experiment", "name",
+                              "a name of at least one character and no '/' (it names the "
+                              "output files, DIR/<name>.csv)"));
   const double end = e.spec.duration;
   if (std::any_of(e.spec.windows.begin(), e.spec.windows.end(),
                   [&](const Window& w) { return w.end > end + 1e-9; }))

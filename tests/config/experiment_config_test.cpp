@@ -96,6 +96,20 @@ TEST(ExperimentLoader, MissingEmptyAndRequired) {
   EXPECT_NE(errs[0].find(":1: [experiment] name = \"\": this required key"), std::string::npos);
 }
 
+TEST(ExperimentLoader, ANameMustNameAFileInTheOutputFolder) {
+  // Found by fuzzing: `name = ; comment` left an empty name.
+  for (const char* name : {"", "../up", "a/b"}) {
+    const std::string p =
+        write("badname.ini", std::string("[experiment]\nname = ") + name +
+                                 " ; comment\nts = 0.1\nduration = 10\nwindows = w:0:10\n");
+    const auto errs = errors_of(p);
+    ASSERT_EQ(errs.size(), 1u) << name;
+    EXPECT_EQ(errs[0], p + ":2: [experiment] name = \"" + name +
+                           "\": a name of at least one character and no '/' (it names the "
+                           "output files, DIR/<name>.csv)");
+  }
+}
+
 TEST(ExperimentLoader, OverridesApplyAndAreChecked) {
   const std::string path =
       std::string(STICTION_SOURCE_DIR) + "/config/experiments/schedule-knocker.ini";
