@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <filesystem>
 
 #include "daemon/backend_factory.hpp"
@@ -343,11 +344,14 @@ TEST(WarmStartLog, OneLinePerLoopSaysWarmOrColdAndWhy) {
   EXPECT_EQ(status(*loops[0]).sp, 48.0);
   EXPECT_EQ(status(*loops[1]).op, 0.0);  // cold: out_min
   const std::string text = test::read_file(log_path);
-  EXPECT_NE(text.find("INFO: loop a: warm from " + retained_path(dir, "a") +
-                      " age 2.0 s (mode pi, "
-                      "OP 41.50 %, SP 48.00 %)\n"),
-            std::string::npos)
-      << text;
+  // Saved 2 s before warm_start() ran; the age is wall time, so a loaded
+  // machine adds what the test took meanwhile (2.1 s was seen under ASan).
+  const std::string warm = "INFO: loop a: warm from " + retained_path(dir, "a") + " age 2.";
+  const std::size_t at = text.find(warm);
+  ASSERT_NE(at, std::string::npos) << text;
+  const std::string tail = " s (mode pi, OP 41.50 %, SP 48.00 %)\n";
+  EXPECT_EQ(text.substr(at + warm.size() + 1, tail.size()), tail) << text;
+  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(text[at + warm.size()]))) << text;
   EXPECT_NE(
       text.find("WARNING: loop b: cold: " + retained_path(dir, "b") + " refused: CRC-32 mismatch"),
       std::string::npos)
