@@ -55,6 +55,11 @@ void BandedSupervisor::retune(const SupervisorParams& common, const BandedParams
   }
 }
 
+double BandedSupervisor::scaled_band(double sigmas) const noexcept {
+  // The floor scales with band_min as the entry band's (a quantised or noise-free PV).
+  return std::max(sigmas * sigma_, b_.band_min * sigmas / b_.band_sigmas);
+}
+
 void BandedSupervisor::engage() noexcept {
   state_ = SupervisorState::kCompensating;
   out_ = 0;
@@ -68,7 +73,7 @@ void BandedSupervisor::update(double e) noexcept {
   noise_.push(e);
   sigma_ = noise_.sigma();
   band_ = std::max(b_.band_sigmas * sigma_, b_.band_min);
-  exit_ = std::max(b_.exit_sigmas * sigma_, b_.band_min * b_.exit_sigmas / b_.band_sigmas);
+  exit_ = scaled_band(b_.exit_sigmas);
   if (state_ == SupervisorState::kCompensating) {
     calm_ = std::fabs(d_) < p_.delta1 ? calm_ + 1 : 0;
     in_band_ = std::fabs(ef) <= band_ ? in_band_ + 1 : 0;
@@ -102,9 +107,7 @@ SupervisorOutput BandedSupervisor::step(double e) noexcept {
     fast_ = std::fabs(e) >= band_ + b_.rearm_sigmas * sigma_ ? fast_ + 1 : 0;
     held_sum_ += e;
     ++held_n_;
-    // The floor scales with band_min as the exit band's does (a noise-free PV).
-    const double offset =
-        std::max(b_.offset_sigmas * sigma_, b_.band_min * b_.offset_sigmas / b_.band_sigmas);
+    const double offset = scaled_band(b_.offset_sigmas);
     off_ = held_n_ >= np_ && std::fabs(held_sum_) > offset * held_n_ ? off_ + 1 : 0;
     if (out_ >= p_.n_r || fast_ >= p_.n_r || off_ >= p_.n_r) {
       state_ = SupervisorState::kCompensating;

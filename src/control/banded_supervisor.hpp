@@ -126,6 +126,8 @@ class BandedSupervisor {
   NoiseSigmaEstimator noise_;
   // Filter, noise estimate, bands and the COMPENSATING windows for one finite e.
   void update(double e) noexcept;
+  // max(sigmas sigma, band_min sigmas / band_sigmas): the exit and offset thresholds.
+  [[nodiscard]] double scaled_band(double sigmas) const noexcept;
 
   SupervisorState state_ = SupervisorState::kCompensating;
   double ef_last_ = 0.0;
