@@ -135,7 +135,8 @@ B banded_block() {
           real<LoopParams>(
               "offset_sigmas", "", closed(0.1, 20), kLive,
               "leave HOLD after n_r scans with the mean error of the HOLD beyond offset_sigmas * "
-              "sigma (checked from tp on)",
+              "sigma (checked from tp on); enter only with every quarter of the calm window's "
+              "mean error within offset_sigmas * band_sigmas / exit_sigmas * sigma",
               [](auto& p) -> auto& { return p.banded.offset_sigmas; }),
           real<LoopParams>(
               "noise_window", "s", open_closed(0, 1e5), kLive,

@@ -66,7 +66,30 @@ void BandedSupervisor::engage() noexcept {
   fast_ = 0;
 }
 
+bool BandedSupervisor::settled_on_set_point() const noexcept {
+  // ef lags e by about 1/(2 pi fc) (0.8 s at 0.2 Hz): a PV still settling from
+  // a slip early in the calm window, or an offset that ef's ripple hides,
+  // shows in the quarter means first. The limit is the offset test's, narrowed
+  // by the entry/exit ratio of the bands, so a HOLD the offset test would end
+  // is not entered.
+  const int q = std::max(np_ / 4, 1);
+  const int quarters = std::min(np_ / q, 4);
+  const double limit = scaled_band(b_.offset_sigmas * b_.band_sigmas / b_.exit_sigmas) * q;
+  int slot = head_;
+  for (int j = 0; j < quarters; ++j) {
+    double sum = 0.0;
+    for (int i = 0; i < q; ++i) {
+      slot = (slot == 0 ? SupervisorParams::kMaxWindow : slot) - 1;
+      sum += e_[static_cast<std::size_t>(slot)];
+    }
+    if (!(std::fabs(sum) <= limit)) return false;
+  }
+  return true;
+}
+
 void BandedSupervisor::update(double e) noexcept {
+  e_[static_cast<std::size_t>(head_)] = e;
+  head_ = (head_ + 1) % SupervisorParams::kMaxWindow;
   const double ef = filter_.step(e);
   d_ = (ef - ef_last_) / ts_;
   ef_last_ = ef;
@@ -93,7 +116,7 @@ SupervisorOutput BandedSupervisor::step(double e) noexcept {
   update(e);
   const double ef = filter_.output();
   if (state_ == SupervisorState::kCompensating) {
-    if (calm_ >= np_ && in_band_ >= np_ && noise_.ready()) {
+    if (calm_ >= np_ && in_band_ >= np_ && noise_.ready() && settled_on_set_point()) {
       state_ = SupervisorState::kHold;
       out_ = 0;
       fast_ = 0;

@@ -1,6 +1,8 @@
 // A supervisor that holds only inside the measured noise band (beyond the paper).
 #pragma once
 
+#include <array>
+
 #include "common/param_issue.hpp"
 
 #include "control/butterworth_lowpass.hpp"
@@ -16,19 +18,26 @@ struct BandedParams {
   // Bands from a sweep on the Table 3 grid (30 noise realizations per J):
   // against 1 / 1.5 / 4 they halve the reversals (VR 0.36 -> 0.24 of PI +
   // Knocker's) at the same IAE (0.71 -> 0.72): a band of 1 sigma rejected
-  // most landings the noise alone could explain. With observe()/engage() and
-  // offset_sigmas the Table 3 medians are IAE 0.62 / 0.57 and VR 0.23 / 0.22
-  // (10 / 30 realizations); bands of 1.5 / 2 or 1 / 1.5 do no better.
+  // most landings the noise alone could explain. With observe()/engage(),
+  // offset_sigmas and the entry's quarter test the Table 3 medians are IAE
+  // 0.58 / 0.57 and VR 0.22 / 0.21 (10 / 30 realizations); bands of 1.5 / 2
+  // or 1 / 1.5 did no better (measured before the offset tests).
   double band_sigmas = 2.0;   ///< entry band = band_sigmas * sigma (measured noise); [0.1, 10]
   double exit_sigmas = 2.5;   ///< exit band = exit_sigmas * sigma; [band_sigmas, 20]
   double band_min = 0.02;     ///< floor on the entry band, %; [0, 100]; quantised or noise-free PV
   double rearm_sigmas = 2.0;  ///< fast re-arm at |e| >= entry band + rearm_sigmas sigma; [1, 100]
-  // offset_sigmas 1.25: a held offset of 1.25 sigma leaves mean |e| = 1.35 sigma
-  // (0.27 % at sigma 0.2 %). The exit band alone (2.5 sigma on ef, which keeps
-  // ~0.15 sigma of ripple) let holds 0.3-0.45 % off set point stand: the
-  // set-point run broke its 0.3 % mean |e| per HOLD on 15 of 30 noise seeds
-  // (20 with observe()), on none with this test.
-  /// HOLD ends once its mean e exceeds offset_sigmas sigma; [0.1, 20]
+  // offset_sigmas 1.25: a held offset of 1.25 sigma leaves mean |e| = 1.35
+  // sigma (0.27 % at sigma 0.2 %), and the entry's narrowed limit (1 sigma with
+  // the default bands) keeps holds from starting there. The exit band alone
+  // (2.5 sigma on ef, which keeps ~0.15 sigma of ripple) let holds 0.3-0.45 %
+  // off set point stand on 15 of 30 noise seeds of the set-point run. Before
+  // the entry's quarter test, short holds entered on a PV still settling from
+  // a slip (seed 1: six of 0.8-2.75 s at 0.26-0.56 % mean |e|). offset_sigmas
+  // 1.0 parks less in the set-point run but raised VR on Table 3 (0.27 against
+  // 0.21 of PI + Knocker's, 30 realizations; 0.34-0.36 on other seeds).
+  /// HOLD ends once its mean e exceeds offset_sigmas sigma, and is entered only
+  /// with every quarter of the calm window within offset_sigmas * band_sigmas /
+  /// exit_sigmas sigma; [0.1, 20]
   double offset_sigmas = 1.25;
   NoiseSigmaParams noise;  ///< window of the noise estimate (key noise_window, s)
 
@@ -53,8 +62,15 @@ struct BandedParams {
 ///
 /// COMPENSATING -> HOLD on the scan where, over the last N_P = TP/Ts scans spent
 /// in COMPENSATING, every |d| < delta1 (the paper's calm window) and every
-/// |ef| <= B_in, and the noise estimate is ready (its window is full): calm and
-/// on set point within the noise.
+/// |ef| <= B_in, the mean of e over each quarter of those N_P scans is within
+/// B_q = max(q sigma, band_min q / band_sigmas) with q = offset_sigmas
+/// band_sigmas / exit_sigmas, and the noise estimate is ready (its window is
+/// full): calm and on set point within the noise. ef lags e (by ~1/(2 pi fc)),
+/// so a PV still settling from a slip inside the window can pass the ef tests;
+/// the quarter means see it (each has noise sigma / sqrt(N_P / 4), 0.3 sigma at
+/// N_P = 40, so a loop on set point fails them rarely), and the narrowing by
+/// band_sigmas / exit_sigmas is the bands' own hysteresis, so a HOLD is not
+/// entered at an offset the offset test below would end it for.
 /// HOLD -> COMPENSATING on the N_R-th consecutive scan with |ef| > B_out (the
 /// held valve position leaves a mean error the noise does not explain; the
 /// hysteresis B_out > B_in keeps a good hold from ending on the ripple of ef),
@@ -78,7 +94,8 @@ struct BandedParams {
 /// window if the estimate is not yet ready, later.
 ///
 /// A non-finite e is ignored: state, windows and counters stay. step() and
-/// observe() are O(noise window) in memory moves (the noise estimate keeps its
+/// observe() are O(noise window) in memory moves, plus O(N_P) additions on the
+/// scans where the entry's other tests pass (the noise estimate keeps its
 /// window sorted: Loop::step takes about 0.2 us in every mode on a loaded 2-core
 /// x86 box, where a median per scan took 1.4 us), never allocate and never throw.
 class BandedSupervisor {
@@ -128,6 +145,9 @@ class BandedSupervisor {
   void update(double e) noexcept;
   // max(sigmas sigma, band_min sigmas / band_sigmas): the exit and offset thresholds.
   [[nodiscard]] double scaled_band(double sigmas) const noexcept;
+  // The entry's offset test on the last N_P values of e (O(N_P), only when the
+  // calm and band windows are full).
+  [[nodiscard]] bool settled_on_set_point() const noexcept;
 
   SupervisorState state_ = SupervisorState::kCompensating;
   double ef_last_ = 0.0;
@@ -142,6 +162,8 @@ class BandedSupervisor {
   int off_ = 0;            // consecutive HOLD scans with |mean e of the HOLD| > offset_sigmas sigma
   int held_n_ = 0;         // scans of this HOLD
   double held_sum_ = 0.0;  // sum of e over them
+  int head_ = 0;           // next slot of e_
+  std::array<double, SupervisorParams::kMaxWindow> e_{};  // the last e values, a ring
 };
 
 }  // namespace stiction::control

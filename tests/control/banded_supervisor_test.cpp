@@ -209,6 +209,71 @@ TEST(BandedSupervisor, AHeldOffsetBeyondOffsetSigmasEndsTheHoldAfterTpAndNr) {
     ASSERT_EQ(t.step(noisy(0.2, k)).state, SupervisorState::kHold) << "scan " << k;
 }
 
+// The entry's quarter test: offset_sigmas 0.75 with bands 1 / 1.5 gives a
+// limit of 0.75 * 1 / 1.5 = 0.5 sigma = 0.121 % on each quarter's mean (10
+// scans; the alternation cancels in each, so each mean is m), well inside the
+// entry band (1 sigma = 0.242 %) that ef must keep.
+BandedParams quarter_test() {
+  BandedParams b = banded();
+  b.offset_sigmas = 0.75;
+  return b;
+}
+
+// The scan HOLD is entered at for a steady e = m (+- the alternation), or -1.
+int entry_scan(double m, const BandedParams& b) {
+  BandedSupervisor s(kCommon, b, kTs);
+  s.reset(m);
+  for (int k = 1; k <= 400; ++k)
+    if (s.step(noisy(m, k)).entered_hold) return k;
+  return -1;
+}
+
+TEST(BandedSupervisor, EntryNeedsEveryQuarterMeanWithinTheNarrowedOffsetBand) {
+  // Without the quarter test (offset_sigmas 20: limit 13 sigma) every one of
+  // these is held once ef's start-up ripple has settled into the entry band.
+  for (const double m : {0.11, -0.11, 0.13, -0.13}) {
+    const int reference = entry_scan(m, banded());
+    ASSERT_GE(reference, kNp) << "m " << m;
+    ASSERT_LE(reference, kNp + 4) << "m " << m;
+    const int entered = entry_scan(m, quarter_test());
+    if (std::fabs(m) < 0.121) {
+      EXPECT_EQ(entered, reference) << "m " << m;
+    } else {
+      EXPECT_EQ(entered, -1) << "m " << m;
+    }
+  }
+}
+
+TEST(BandedSupervisor, APvStillMovingInTheNewestQuarterIsNotHeld) {
+  // delta1 so large that every scan is calm: 30 scans on set point, then the
+  // PV starts to move (e falls 0.025 % per scan from scan 31). At scan 40 ef,
+  // lagging, is still inside the entry band, but the newest quarter averages
+  // -0.1375 %, beyond 0.121 %, so the HOLD the ef tests allow is refused. (The
+  // ramp's kink is one residual of the noise window's eight: sigma stays.)
+  SupervisorParams c = kCommon;
+  c.delta1 = 1000;
+  BandedParams b = quarter_test();
+  BandedSupervisor s(c, b, kTs);
+  s.reset(0.0);
+  for (int k = 1; k <= kNp; ++k) {
+    const double ramp = k > 30 ? -0.025 * (k - 30) : 0.0;
+    const auto out = s.step(noisy(ramp, k));
+    ASSERT_FALSE(out.entered_hold) << "scan " << k;
+  }
+  EXPECT_NEAR(s.sigma(), kSigma, 1e-12);
+  EXPECT_LT(std::fabs(s.filtered_error()), s.entry_band());
+  // Without the quarter test (offset_sigmas 20) the same ramp is held on
+  // scan 40, and so is the window without the ramp with it.
+  for (const bool ramp : {true, false}) {
+    BandedSupervisor t(c, ramp ? banded() : b, kTs);
+    t.reset(0.0);
+    int entered = -1;
+    for (int k = 1; k <= kNp && entered < 0; ++k)
+      if (t.step(noisy(ramp && k > 30 ? -0.025 * (k - 30) : 0.0, k)).entered_hold) entered = k;
+    EXPECT_EQ(entered, kNp) << (ramp ? "ramp, no quarter test" : "no ramp");
+  }
+}
+
 TEST(BandedSupervisor, ObservedWindowsLetEngageHoldOnTheFirstScan) {
   BandedSupervisor s(kCommon, banded(), kTs);
   s.reset(0.0);

@@ -61,7 +61,7 @@ TEST(BeyondStudy, BandedHoldsDoNotParkOffSetPoint) {
     const RunResult r = run_scenario(sc);
     double worst = 0;
     for (const HoldSegment& h : r.holds) {
-      if (h.end - h.start < 5.0) continue;  // a short probe: the band rejected what it held
+      if (h.end - h.start < 5.0) continue;  // the short ones: the next test
       worst = std::max(worst, std::fabs(h.mean_e));
       if (sc.label == "setpoint_banded+knocker") {
         EXPECT_LE(std::fabs(h.mean_e), 0.35) << "HOLD from " << h.start << " s";
@@ -73,6 +73,39 @@ TEST(BeyondStudy, BandedHoldsDoNotParkOffSetPoint) {
       EXPECT_GT(worst, 0.5);  // the weakness the banded mode addresses
     }
   }
+}
+
+// Short holds too: before the entry tested the quarter means of e, a HOLD
+// could start on a PV still settling from a slip that ef had not yet shown,
+// and end within TP at 0.3-0.9 % mean |e|. Over noise seeds 1-10 of the
+// set-point run (x86-64: 46 holds, 4 of them over 0.3 % mean |e|; 32 of 77
+// before; the paper's supervisor 19) at most 8 may. Counted over ten seeds
+// rather than asserted for seed 1 alone (Fig. 13, whose holds are all within
+// 0.30 % on x86-64): on a target whose floating point differs in the last
+// bit (FMA on arm64) every trajectory differs, and a count over ten is what
+// holds there too.
+TEST(BeyondStudy, FewBandedHoldsOfAnyLengthParkOffSetPoint) {
+  int holds = 0, parked = 0, parked_paper = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const config::Experiment e = config::load_experiment(
+        experiment("setpoint"),
+        {config::parse_override("noise.seed=" + std::to_string(seed)),
+         config::parse_override("experiment.variants=banded+knocker, proposed+knocker")});
+    for (const Scenario& sc : scenarios_of(e)) {
+      const RunResult r = run_scenario(sc);
+      const bool banded = sc.label == "setpoint_banded+knocker";
+      for (const HoldSegment& h : r.holds) {
+        holds += banded;
+        (banded ? parked : parked_paper) += h.mean_abs_e > 0.3;
+      }
+    }
+  }
+  RecordProperty("banded_holds", std::to_string(holds));
+  RecordProperty("banded_holds_over_0.3", std::to_string(parked));
+  RecordProperty("paper_holds_over_0.3", std::to_string(parked_paper));
+  EXPECT_GE(holds, 20);  // it does hold
+  EXPECT_LE(parked, 8);
+  EXPECT_GT(parked_paper, 2 * parked);
 }
 
 using Cells = std::map<std::pair<double, std::string>, Table3Row>;
