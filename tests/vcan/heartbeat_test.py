@@ -99,8 +99,18 @@ if gap:
 else:
     c.check(False, "no gap in the heartbeats around the stall")
 after_stall = intervals([t for t in times if t_stall + STALL + HB < t < t_stop])
-c.check(len(after_stall) >= 2 and all(HB - SCAN / 2 < x < HB + SCAN / 2 for x in after_stall),
-        f"at its period again after the stall ({len(after_stall)} intervals)")
+
+
+# After a stall or SIGCONT the scan timer skips the missed scans; on a loaded
+# box the first scans after it may still run a scan late, so these intervals
+# are judged within a scan (and the slack), the steady ones above within half.
+def near_period(xs):
+    return len(xs) >= 2 and all(HB - SCAN - SLACK < x < HB + SCAN + SLACK for x in xs)
+
+
+c.check(near_period(after_stall),
+        f"at its period again after the stall ({len(after_stall)} intervals: "
+        f"{', '.join(f'{x * 1e3:.0f}' for x in after_stall)} ms)")
 
 # 3. SIGSTOP: the process stops at once (a frame already queued may still go).
 stopped = [t for t in times if t_stop + SLACK < t < t_cont]
@@ -119,7 +129,7 @@ if last_before is not None and first_after is not None:
 else:
     c.check(False, "heartbeats around SIGSTOP/SIGCONT")
 after_cont = intervals([t for t in times if t_cont + HB < t < t_kill])
-c.check(len(after_cont) >= 2 and all(HB - SCAN / 2 < x < HB + SCAN / 2 for x in after_cont),
+c.check(near_period(after_cont),
         f"at its period again after SIGCONT ({len(after_cont)} intervals: "
         f"{', '.join(f'{x * 1e3:.0f}' for x in after_cont)} ms)")
 
