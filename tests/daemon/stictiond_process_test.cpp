@@ -37,6 +37,24 @@ struct BadConfig {
   int line;  // expected in the message; 0: the file itself
 };
 
+// test::Child gives a stictiond that names no state_dir one of its own, so a
+// test run on a box with the package installed never warm-starts from, or
+// overwrites, the installed daemon's /var/lib/stictiond; one that names its
+// own keeps it.
+TEST(StictiondProcess, ATestDaemonNeverUsesTheInstalledStateDir) {
+  const std::string dir = temp_dir("own-state");
+  const auto r =
+      run({kDaemon, "--config", kShipped, "--socket", dir + "/s.sock", "--duration", "0.3"}, 30);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("/var/lib/stictiond"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/state/fv101.state"), std::string::npos) << r.err;
+  const auto named = run({kDaemon, "--config", kShipped, "--socket", dir + "/s.sock", "--duration",
+                          "0.3", "--set", "daemon.state_dir=" + dir},
+                         30);
+  ASSERT_EQ(named.status, 0) << named.err;
+  EXPECT_NE(named.err.find("retained state in " + dir + ":"), std::string::npos) << named.err;
+}
+
 TEST(StictiondProcess, EveryBadConfigExitsNonZeroWithFileAndLine) {
   const std::string dir = temp_dir("bad");
   std::string garbage = "[loop.a]\n";

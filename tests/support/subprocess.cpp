@@ -43,8 +43,28 @@ void write_file(const std::string& path, const std::string& text) {
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 
-Child::Child(const std::vector<std::string>& argv, const std::vector<std::string>& env)
+namespace {
+
+// A stictiond a test starts must not read or write the retained state of a
+// daemon installed on the same box (state_dir defaults to /var/lib/stictiond):
+// unless the test names a state_dir itself, it gets one in the child's folder,
+// which goes with the Child. Tests of warm restarts across two processes name
+// theirs.
+std::vector<std::string> with_own_state_dir(std::vector<std::string> argv, const std::string& dir) {
+  if (argv.empty() || std::filesystem::path(argv[0]).filename() != "stictiond") return argv;
+  for (const std::string& a : argv)
+    if (a.rfind("daemon.state_dir=", 0) == 0) return argv;
+  const std::string state = dir + "/state";
+  std::filesystem::create_directory(state);
+  argv.insert(argv.begin() + 1, {"--set", "daemon.state_dir=" + state});
+  return argv;
+}
+
+}  // namespace
+
+Child::Child(const std::vector<std::string>& argv_in, const std::vector<std::string>& env)
     : dir_(temp_dir("child")) {
+  const std::vector<std::string> argv = with_own_state_dir(argv_in, dir_);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);

@@ -12,7 +12,9 @@ namespace stiction::test {
 class Child {
  public:
   /// Starts argv[0] (a path) with `env` ("NAME=VALUE") added to this
-  /// process's environment, replacing a variable of the same name.
+  /// process's environment, replacing a variable of the same name. A
+  /// stictiond given no `daemon.state_dir=` argument gets `--set
+  /// daemon.state_dir=` a folder of its own (never the installed daemon's).
   Child(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
   ~Child();  ///< SIGKILLs a child still running
   Child(const Child&) = delete;

@@ -33,9 +33,20 @@ def require_vcan(tools=("candump", "cansend", "cangen")):
 
 
 def config_for(path, workdir):
-    """The config with its interface set to this run's vcan (and nothing else changed)."""
+    """The config with its interface set to this run's vcan and, unless it names
+    one, a state_dir of this run's own (never the installed daemon's
+    /var/lib/stictiond); nothing else changed."""
     text = open(path).read()
     text = re.sub(r"^interface = \S+", f"interface = {iface()}", text, flags=re.M)
+    if not re.search(r"^state_dir\s*=", text, flags=re.M):
+        state = os.path.join(workdir, "state")
+        os.makedirs(state, exist_ok=True)
+        line = f"state_dir = {state}\n"
+        if re.search(r"^\[daemon\][ \t]*\n", text, flags=re.M):
+            text = re.sub(r"^\[daemon\][ \t]*\n", lambda m: m.group(0) + line, text, count=1,
+                          flags=re.M)
+        else:
+            text = "[daemon]\n" + line + text
     out = os.path.join(workdir, os.path.basename(path))
     with open(out, "w") as f:
         f.write(text)
