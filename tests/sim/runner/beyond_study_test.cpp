@@ -52,8 +52,9 @@ TEST(BeyondStudy, SchedulesNameTheBaselines) {
 }
 
 // Fig. 13: the paper's supervisor holds the PV 0.7 % off the new set point
-// after the step to 55 %; every long HOLD of the banded one keeps the mean
-// error inside its exit band (1.5 sigma = 0.3 % for sigma = 0.2 %).
+// after the step to 55 %; every HOLD of the banded one, short or long, keeps
+// its mean |e| within 0.3 % (the largest is 0.296 %, on x86-64, arm64 and
+// armhf alike), and every long one its mean error within 0.35 %.
 TEST(BeyondStudy, BandedHoldsDoNotParkOffSetPoint) {
   const config::Experiment e = config::load_experiment(experiment("setpoint"));
   for (const Scenario& sc : scenarios_of(e)) {
@@ -61,11 +62,14 @@ TEST(BeyondStudy, BandedHoldsDoNotParkOffSetPoint) {
     const RunResult r = run_scenario(sc);
     double worst = 0;
     for (const HoldSegment& h : r.holds) {
-      if (h.end - h.start < 5.0) continue;  // the short ones: the next test
-      worst = std::max(worst, std::fabs(h.mean_e));
-      if (sc.label == "setpoint_banded+knocker") {
-        EXPECT_LE(std::fabs(h.mean_e), 0.35) << "HOLD from " << h.start << " s";
+      const bool banded = sc.label == "setpoint_banded+knocker";
+      if (banded) {
         EXPECT_LE(h.mean_abs_e, 0.3) << "HOLD from " << h.start << " s";
+      }
+      if (h.end - h.start < 5.0) continue;
+      worst = std::max(worst, std::fabs(h.mean_e));
+      if (banded) {
+        EXPECT_LE(std::fabs(h.mean_e), 0.35) << "HOLD from " << h.start << " s";
       }
     }
     RecordProperty(sc.label + "_worst_long_hold_offset", std::to_string(worst));
@@ -75,15 +79,12 @@ TEST(BeyondStudy, BandedHoldsDoNotParkOffSetPoint) {
   }
 }
 
-// Short holds too: before the entry tested the quarter means of e, a HOLD
+// Other noise seeds: before the entry tested the quarter means of e, a HOLD
 // could start on a PV still settling from a slip that ef had not yet shown,
-// and end within TP at 0.3-0.9 % mean |e|. Over noise seeds 1-10 of the
-// set-point run (x86-64: 46 holds, 4 of them over 0.3 % mean |e|; 32 of 77
-// before; the paper's supervisor 19) at most 8 may. Counted over ten seeds
-// rather than asserted for seed 1 alone (Fig. 13, whose holds are all within
-// 0.30 % on x86-64): on a target whose floating point differs in the last
-// bit (FMA on arm64) every trajectory differs, and a count over ten is what
-// holds there too.
+// and end within TP at 0.3-0.9 % mean |e|. Seed 1 (above) is not the only
+// one that must behave: over noise seeds 1-10 of the set-point run (46
+// holds, 4 of them over 0.3 % mean |e|, on x86-64 and arm64; 32 of 77
+// before; the paper's supervisor 19) at most 8 may.
 TEST(BeyondStudy, FewBandedHoldsOfAnyLengthParkOffSetPoint) {
   int holds = 0, parked = 0, parked_paper = 0;
   for (int seed = 1; seed <= 10; ++seed) {
