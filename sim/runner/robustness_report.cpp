@@ -105,8 +105,8 @@ Table read_table(const fs::path& path) {
 std::string study_fingerprint(const config::Experiment& study) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
   const auto mix = [&h](const std::string& s) {
-    for (unsigned char c : s) {
-      h ^= c;
+    for (const char ch : s) {
+      h ^= static_cast<unsigned char>(ch);
       h *= 1099511628211ull;
     }
     h ^= 0xff;  // a separator no text contains

@@ -2,6 +2,7 @@
 #include "paper_loop_params.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 #include <numbers>
@@ -161,7 +162,7 @@ TEST(Loop, FailsafeFixedOp) {
   p.failsafe = FailsafeParams{FailsafeParams::Action::kFixed, 12.5, 0.0};
   Loop loop(p, Mode::kProposedKnocker);
   for (int k = 0; k < 30; ++k) loop.step({50.0, 45.0});
-  const auto out = loop.step({50.0, INFINITY});
+  const auto out = loop.step({50.0, std::numeric_limits<double>::infinity()});
   EXPECT_EQ(out.state, LoopState::kFailsafe);
   EXPECT_EQ(out.op, 12.5);
   EXPECT_EQ(out.pulse, 0.0);

@@ -2,6 +2,7 @@
 #include "common/numeric.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 
@@ -96,7 +97,7 @@ TEST(PiController, NonFiniteInputsNeverEnterTheState) {
   b.step(1.0);
   const double before = a.output();
   EXPECT_EQ(a.step(kNaN), before);
-  EXPECT_EQ(a.step(INFINITY), before);
+  EXPECT_EQ(a.step(std::numeric_limits<double>::infinity()), before);
   EXPECT_EQ(a.track(kNaN, 1.0), before);
   for (int k = 0; k < 5; ++k) EXPECT_EQ(a.step(0.7), b.step(0.7));
 }

@@ -2,6 +2,7 @@
 #include "common/numeric.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 namespace stiction::ctl {
 namespace {
@@ -98,7 +99,8 @@ TEST(Protocol, NonFiniteValuesAreRefused) {
   // JSON itself has no NaN or infinity; a json value built in C++ can.
   EXPECT_EQ(error_of({{"cmd", "sp"}, {"loop", "a"}, {"value", kNaN}}),
             "\"value\": expected a finite number (the set point, %), found null");
-  EXPECT_TRUE(validate_request({{"cmd", "sp"}, {"loop", "a"}, {"value", INFINITY}}));
+  EXPECT_TRUE(validate_request(
+      {{"cmd", "sp"}, {"loop", "a"}, {"value", std::numeric_limits<double>::infinity()}}));
   EXPECT_FALSE(validate_request({{"cmd", "sp"}, {"loop", "a"}, {"value", 1e300}}));
 }
 

@@ -1,6 +1,7 @@
 #include "diagnosis/trend_break.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -25,7 +26,7 @@ TrendBreak brute_force(const std::vector<double>& v, double direction, int min_s
   Eigen::VectorXd t(n);
   for (int i = 0; i < n; ++i) t(i) = 2.0 * i / (n - 1) - 1.0;
   TrendBreak best;
-  double best_rss = INFINITY;
+  double best_rss = std::numeric_limits<double>::infinity();
   for (int c = min_side; c <= n - 1 - min_side; ++c) {
     Eigen::MatrixXd x(n, 5);
     for (int i = 0; i < n; ++i) {

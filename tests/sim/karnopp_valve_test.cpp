@@ -2,6 +2,7 @@
 #include "sim/karnopp_valve.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 
@@ -244,7 +245,7 @@ TEST(KarnoppValve, NonFiniteInputsNeverEnterState) {
   const double before = a.position();
   EXPECT_EQ(a.advance(10.0, std::nan("")), before);
   EXPECT_EQ(a.advance(10.0, -1.0), before);
-  EXPECT_EQ(a.advance(10.0, INFINITY), before);
+  EXPECT_EQ(a.advance(10.0, std::numeric_limits<double>::infinity()), before);
   EXPECT_EQ(a.position(), before);
   EXPECT_TRUE(std::isfinite(a.velocity()));
 }

@@ -2,6 +2,7 @@
 #include "telemetry/json_tree.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -35,7 +36,7 @@ TEST(JsonTree, ObjectEveryRoundLeavesOnChange) {
   ASSERT_EQ(second.size(), 2u);  // PV, and the object
   EXPECT_EQ(second[0].topic, "stiction/box1/loops/fv102/pv");
   EXPECT_EQ(second[0].payload, "49.6");
-  v.pv = NAN;
+  v.pv = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(tree.loop(1, v, CommandEcho{})[0].payload, "null");
   tree.reset();
   EXPECT_EQ(tree.loop(1, v, CommandEcho{}).size(), kLoopMetrics.size() + 1);

@@ -3,6 +3,7 @@
 #include "telemetry/sparkplug.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 
@@ -167,7 +168,8 @@ TEST(SparkplugEdgeNode, SeqIsSharedByNodeAndDevicesAndWraps) {
 
 TEST(SparkplugEdgeNode, NonFiniteValueIsAnExplicitNull) {
   EdgeNode node(1);
-  const Payload db = node.device_birth(0, loop_metrics(view(NAN), CommandEcho{}), 0);
+  const Payload db = node.device_birth(
+      0, loop_metrics(view(std::numeric_limits<double>::quiet_NaN()), CommandEcho{}), 0);
   const Payload::Metric* pv = find(db, "PV");
   ASSERT_NE(pv, nullptr);
   EXPECT_TRUE(pv->is_null());

@@ -3,6 +3,7 @@
 #include "common/numeric.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 
 #include <cmath>
 
@@ -32,7 +33,7 @@ TEST(Ne43, EveryBandEdge) {
   for (const BandCase& c : cases)
     EXPECT_EQ(classify_ne43(c.ma), c.band) << c.ma << " mA: " << to_string(classify_ne43(c.ma));
   EXPECT_EQ(classify_ne43(kNaN), Ne43Band::kNotANumber);
-  EXPECT_EQ(classify_ne43(INFINITY), Ne43Band::kNotANumber);
+  EXPECT_EQ(classify_ne43(std::numeric_limits<double>::infinity()), Ne43Band::kNotANumber);
 }
 
 TEST(Ne43, EdgesHoldAfterScaleArithmetic) {
