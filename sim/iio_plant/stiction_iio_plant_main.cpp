@@ -2,10 +2,12 @@
 // tree, in real time (or --speed N times faster), for closed-loop runs of
 // stictiond's `analog` backend through real files.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "config/ini_file.hpp"
 #include "config/plant_keys.hpp"
@@ -16,8 +18,12 @@ using namespace stiction;
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_fault_requested = 0;
 void on_signal(int) {
   g_stop = 1;
+}
+void on_fault_signal(int) {
+  g_fault_requested = 1;
 }
 
 std::int64_t mono_ns() {
@@ -36,6 +42,16 @@ sim::CurrentFault parse_fault(const std::string& text) {
   return f;
 }
 
+/// "FOR[:MA]" -> CurrentFault (its start is set when SIGUSR1 comes).
+sim::CurrentFault parse_signal_fault(const std::string& text) {
+  sim::CurrentFault f;
+  char extra = 0;
+  const int n = std::sscanf(text.c_str(), "%lf:%lf%c", &f.duration, &f.ma, &extra);
+  if (n < 1 || n > 2 || !(f.duration > 0) || !(f.ma >= 0 && f.ma <= 30))
+    throw CLI::ValidationError("--fault-on-signal", "expected FOR[:MA] (plant s, mA), got " + text);
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,6 +67,7 @@ int main(int argc, char** argv) {
   double period = 0.01, speed = 1.0, duration = -1, sigma = -1;
   long long seed = -1;
   std::vector<std::string> faults;
+  std::string signal_fault_text;
   app.add_option("--root", tree.root, "folder of the fake IIO tree (holds iio:deviceN)")
       ->required();
   app.add_flag("--create", create, "create (or refresh) the device folder and its attributes");
@@ -89,6 +106,10 @@ int main(int argc, char** argv) {
   app.add_option("--fault", faults,
                  "AT:FOR[:MA]: force the PV current to MA (default 2.0, a wire break) from plant "
                  "time AT for FOR s (repeatable)");
+  app.add_option("--fault-on-signal", signal_fault_text,
+                 "FOR[:MA]: on each SIGUSR1, force the PV current to MA (default 2.0) for FOR s "
+                 "of plant time from the next exchange (a test starts a fault when the loop is "
+                 "in the state it wants, whatever the machine's speed)");
   app.add_option("--trace", trace_path,
                  "CSV of every exchange: mono_ns,t,op_ma,op,stem,pv,pv_ma,fault");
   app.add_option("--ready", ready_path,
@@ -109,8 +130,10 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return 2;
   }
+  std::optional<sim::CurrentFault> signal_fault;
   try {
     for (const auto& f : faults) params.faults.push_back(parse_fault(f));
+    if (!signal_fault_text.empty()) signal_fault = parse_signal_fault(signal_fault_text);
   } catch (const CLI::Error& e) {
     return app.exit(e);
   }
@@ -128,12 +151,26 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGTERM, on_signal);
     std::signal(SIGINT, on_signal);
+    if (signal_fault) std::signal(SIGUSR1, on_fault_signal);
 
     const auto period_ns = static_cast<std::int64_t>(std::llround(period / speed * 1e9));
     const std::int64_t start = mono_ns();
     std::int64_t steps = 0;
     bool faulted = false;
+    double signal_fault_end = kNaN;  // plant time the signalled fault ends
     const auto exchange = [&] {
+      // The signalled fault covers [start, start + FOR) of plant time, as a
+      // scheduled one does; each exchange's current is judged at its end time.
+      const double t_next = plant.plant().time() + period;
+      if (signal_fault && g_fault_requested) {
+        g_fault_requested = 0;
+        plant.force_current(signal_fault->ma);
+        signal_fault_end = t_next + signal_fault->duration;
+      }
+      if (std::isfinite(signal_fault_end) && t_next >= signal_fault_end - 1e-9) {
+        plant.force_current(kNaN);
+        signal_fault_end = kNaN;
+      }
       const sim::IioPlantSample s = plant.step();
       const std::int64_t now = mono_ns();
       ++steps;

@@ -3,6 +3,11 @@
 // reaches HOLD; a wire break (2.0 mA) puts it in FAILSAFE one confirmation time
 // (within one scan) later; when the current returns it recovers bumplessly.
 //
+// The test starts the wire break itself (SIGUSR1 to the plant) once it sees
+// HOLD, and stops the daemon (SIGTERM) once control is back: on a slow or
+// emulated machine the daemon starts later and HOLD comes later in plant
+// time, so a break at a fixed plant time could miss HOLD altogether.
+//
 // The plant runs 5 x faster than the wall clock and the configuration's times
 // are scaled to match (config/analog/closed-loop-test.ini): a 20 ms scan is the
 // paper's 0.1 s. Logic is checked exactly (scan counts, counters, the held OP);
@@ -70,34 +75,51 @@ Obs parse(const nlohmann::json& status, std::int64_t now) {
              l.at("faults").at("count").get<std::uint64_t>()};
 }
 
-/// "event fault t=20 mono_ns=123 pv_ma=2" -> 123 (0 if absent).
-std::int64_t event_mono(const std::string& out, const std::string& kind) {
+/// The first "event KIND t=20.01 mono_ns=123 pv_ma=2" line's FIELD= value as
+/// text ("" if absent).
+std::string event_field(const std::string& out, const std::string& kind, const std::string& field) {
   std::istringstream lines(out);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind("event " + kind + " ", 0) != 0) continue;
-    const auto p = line.find("mono_ns=");
-    if (p != std::string::npos) return std::stoll(line.substr(p + 8));
+    const auto p = line.find(" " + field + "=");
+    if (p == std::string::npos) return "";
+    const auto from = p + field.size() + 2;
+    return line.substr(from, line.find(' ', from) - from);
   }
-  return 0;
+  return "";
+}
+
+std::int64_t event_mono(const std::string& out, const std::string& kind) {
+  const std::string v = event_field(out, kind, "mono_ns");
+  return v.empty() ? 0 : std::stoll(v);
+}
+
+double event_plant_time(const std::string& out, const std::string& kind) {
+  const std::string v = event_field(out, kind, "t");
+  return v.empty() ? kNaN : std::stod(v);
 }
 
 TEST(AnalogClosedLoop, HoldWireBreakFailsafeAndBumplessRecovery) {
   const std::string dir = test::temp_dir("analog-cl");
   const std::string config = test::closed_loop_config(dir);
   const std::string socket = dir + "/control.sock";
-  // Plant time: the wire break from 26 s to 30 s (wall 5.2 s to 6 s); HOLD
-  // comes at 8-19 s of plant time in these runs (9.6 s in-process).
+  // A 4 s (plant time) wire break on SIGUSR1; HOLD comes at 8-19 s of plant
+  // time after the daemon starts in these runs (9.6 s in-process).
   test::Child plant({kPlant, "--root", dir + "/iio", "--create", "--speed", "5", "--period", "0.01",
-                     "--seed", "1", "--duration", "200", "--fault", "26:4", "--trace",
+                     "--seed", "1", "--duration", "400", "--fault-on-signal", "4", "--trace",
                      dir + "/trace.csv", "--ready", dir + "/ready"});
   for (int k = 0; k < 1000 && ::access((dir + "/ready").c_str(), F_OK) != 0; ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(::access((dir + "/ready").c_str(), F_OK), 0) << plant.err();
   const std::int64_t plant_start = std::stoll(test::read_file(dir + "/ready"));
 
+  // --duration only bounds a run that goes wrong; the test ends it.
   test::Child daemon(
-      {kDaemon, "--config", config, "--duration", "7", "--status-json", dir + "/status.json"});
+      {kDaemon, "--config", config, "--duration", "70", "--status-json", dir + "/status.json"});
   std::vector<Obs> obs;
+  constexpr double kHoldTimeout = 40.0;   // s wall = 200 s plant: far past the HOLD seen
+  constexpr double kAfterRecovery = 1.0;  // s wall polled after control is back
+  std::int64_t triggered = 0, recovered = 0;
   {
     std::unique_ptr<ctl::ControlClient> client;
     for (int k = 0; k < 500 && !client && daemon.running(); ++k) {
@@ -108,6 +130,8 @@ TEST(AnalogClosedLoop, HoldWireBreakFailsafeAndBumplessRecovery) {
       }
     }
     ASSERT_TRUE(client) << daemon.err();
+    const std::int64_t polling_since = mono_ns();
+    bool seen_failsafe = false;
     while (daemon.running()) {
       try {
         const nlohmann::json s = client->request({{"cmd", "status"}});
@@ -115,9 +139,25 @@ TEST(AnalogClosedLoop, HoldWireBreakFailsafeAndBumplessRecovery) {
       } catch (const ctl::ControlClientError&) {
         break;  // the daemon is stopping
       }
+      const Obs& o = obs.back();
+      if (triggered == 0 && o.state == "HOLD") {
+        plant.signal(SIGUSR1);
+        triggered = mono_ns();
+      }
+      seen_failsafe = seen_failsafe || o.state == "FAILSAFE";
+      if (recovered == 0 && seen_failsafe && o.state != "FAILSAFE") recovered = o.mono;
+      const bool done =
+          recovered != 0 && static_cast<double>(o.mono - recovered) * 1e-9 > kAfterRecovery;
+      const bool no_hold =
+          triggered == 0 && static_cast<double>(o.mono - polling_since) * 1e-9 > kHoldTimeout;
+      if (done || no_hold) {
+        daemon.signal(SIGTERM);
+        break;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(4));
     }
   }
+  ASSERT_GT(triggered, 0) << "no HOLD in " << kHoldTimeout << " s (wall) of polling";
   ASSERT_EQ(daemon.wait(20), 0) << daemon.err();
   plant.signal(SIGTERM);
   ASSERT_EQ(plant.wait(20), 0) << plant.err();
@@ -127,6 +167,10 @@ TEST(AnalogClosedLoop, HoldWireBreakFailsafeAndBumplessRecovery) {
   const std::int64_t restore = event_mono(plant.out(), "restore");
   ASSERT_GT(brk, 0) << plant.out();
   ASSERT_GT(restore, brk) << plant.out();
+  // --fault-on-signal 4: 4 s of plant time, 400 exchanges of 0.01 s.
+  EXPECT_NEAR(event_plant_time(plant.out(), "restore") - event_plant_time(plant.out(), "fault"),
+              4.0, 1e-6)
+      << plant.out();
   const auto P = static_cast<std::int64_t>(kPeriod * 1e9);
   // The daemon's scan phase: scan c (1-based count) ran at about phase + c P.
   std::int64_t phase = obs.front().mono - obs.front().scan * P;
@@ -140,6 +184,7 @@ TEST(AnalogClosedLoop, HoldWireBreakFailsafeAndBumplessRecovery) {
       break;
     }
   ASSERT_NE(hold, nullptr) << "no HOLD before the wire break";
+  ASSERT_GT(brk, triggered) << "the break came before the test asked for it";
   const double hold_wall = static_cast<double>(hold->mono - plant_start) * 1e-9;
 
   // 2. FAILSAFE after the confirmation time.
@@ -160,13 +205,17 @@ TEST(AnalogClosedLoop, HoldWireBreakFailsafeAndBumplessRecovery) {
   EXPECT_GE(delay_scan, kConfirm - 0.010);
   EXPECT_LE(delay_scan, kConfirm + kPeriod + 0.010);
   EXPECT_LE(delay_seen, kConfirm + kPeriod + 0.150);  // + polling and scheduling
-  // The OP held from the break to recovery (confirmation: hold; FAILSAFE: hold last).
-  double op_held = kNaN;
-  for (std::size_t i = f; i-- > 0;)
-    if (obs[i].mono < brk) {
-      op_held = obs[i].op;
-      break;
-    }
+  // The OP held from the break to recovery (confirmation: hold; FAILSAFE: hold
+  // last). The last status before the break is HOLD, whose OP stands still, so
+  // it is the last good scan's OP even when the poller (slow on an emulated
+  // machine) missed the scans just before the break.
+  std::size_t before = f;
+  while (before > 0 && obs[before - 1].mono >= brk) --before;
+  ASSERT_GT(before, 0u);
+  const Obs& last_before = obs[before - 1];
+  ASSERT_EQ(last_before.state, "HOLD")
+      << "the loop left HOLD before the break (scan " << last_before.scan << ")";
+  const double op_held = last_before.op;
   ASSERT_TRUE(std::isfinite(op_held));
 
   // 3. Recovery: FAILSAFE until 0.2 s of valid PV, then control resumes.
