@@ -1,4 +1,4 @@
-# stiction_common: the vocabulary every layer may use (ParamIssue, Interval,
+# stiction_common: the vocabulary every layer may use (ParamIssue, Interval, FixedRing,
 # numeric helpers, the monotonic clock, limits, build information). It depends
 # on the standard library only.
 configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/common/build_info.hpp @ONLY)

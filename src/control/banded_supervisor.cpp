@@ -75,21 +75,18 @@ bool BandedSupervisor::settled_on_set_point() const noexcept {
   const int q = std::max(np_ / 4, 1);
   const int quarters = std::min(np_ / q, 4);
   const double limit = scaled_band(b_.offset_sigmas * b_.band_sigmas / b_.exit_sigmas) * q;
-  int slot = head_;
+  // calm_ >= np_ guarantees e_ holds the np_ values read here.
+  std::size_t age = 0;
   for (int j = 0; j < quarters; ++j) {
     double sum = 0.0;
-    for (int i = 0; i < q; ++i) {
-      slot = (slot == 0 ? SupervisorParams::kMaxWindow : slot) - 1;
-      sum += e_[static_cast<std::size_t>(slot)];
-    }
+    for (int i = 0; i < q; ++i) sum += e_.newest(age++);
     if (!(std::fabs(sum) <= limit)) return false;
   }
   return true;
 }
 
 void BandedSupervisor::update(double e) noexcept {
-  e_[static_cast<std::size_t>(head_)] = e;
-  head_ = (head_ + 1) % SupervisorParams::kMaxWindow;
+  e_.push(e);
   const double ef = filter_.step(e);
   d_ = (ef - ef_last_) / ts_;
   ef_last_ = ef;

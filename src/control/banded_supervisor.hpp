@@ -1,8 +1,7 @@
 // A supervisor that holds only inside the measured noise band (beyond the paper).
 #pragma once
 
-#include <array>
-
+#include "common/fixed_ring.hpp"
 #include "common/param_issue.hpp"
 
 #include "control/butterworth_lowpass.hpp"
@@ -162,8 +161,7 @@ class BandedSupervisor {
   int off_ = 0;            // consecutive HOLD scans with |mean e of the HOLD| > offset_sigmas sigma
   int held_n_ = 0;         // scans of this HOLD
   double held_sum_ = 0.0;  // sum of e over them
-  int head_ = 0;           // next slot of e_
-  std::array<double, SupervisorParams::kMaxWindow> e_{};  // the last e values, a ring
+  FixedRing<double, SupervisorParams::kMaxWindow> e_;  // the last e values
 };
 
 }  // namespace stiction::control

@@ -24,7 +24,7 @@ NoiseSigmaEstimator::NoiseSigmaEstimator(const NoiseSigmaParams& params, double 
 
 void NoiseSigmaEstimator::reset() noexcept {
   count_ = 0;
-  head_ = 0;
+  abs_r_.clear();
   seen_ = 0;
 }
 
@@ -39,19 +39,19 @@ void NoiseSigmaEstimator::push(double e) noexcept {
   if (!std::isfinite(e)) return;
   if (seen_ == 2) {
     const auto held = sorted_.begin() + count_;
-    double& slot = abs_r_[static_cast<std::size_t>(head_)];
     if (count_ == n_) {  // the oldest residual leaves the sorted copy
-      const auto old = std::lower_bound(sorted_.begin(), held, slot);
+      const double leaver = abs_r_.newest(static_cast<std::size_t>(n_ - 1));
+      const auto old = std::lower_bound(sorted_.begin(), held, leaver);
       std::copy(old + 1, held, old);
     } else {
       ++count_;
     }
-    slot = std::fabs(e - 2.0 * e1_ + e2_);
+    const double r = std::fabs(e - 2.0 * e1_ + e2_);
+    abs_r_.push(r);
     const auto last = sorted_.begin() + (count_ - 1);  // the held ones, less the leaver
-    const auto at = std::upper_bound(sorted_.begin(), last, slot);
+    const auto at = std::upper_bound(sorted_.begin(), last, r);
     std::copy_backward(at, last, last + 1);
-    *at = slot;
-    head_ = (head_ + 1) % n_;
+    *at = r;
   } else {
     ++seen_;
   }

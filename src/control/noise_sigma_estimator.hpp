@@ -3,6 +3,7 @@
 
 #include <array>
 
+#include "common/fixed_ring.hpp"
 #include "common/param_issue.hpp"
 
 namespace stiction::control {
@@ -63,11 +64,10 @@ class NoiseSigmaEstimator {
   double ts_;
   int n_;                       // window in residuals
   int count_ = 0;               // residuals held, <= n_
-  int head_ = 0;                // next slot of the ring
   int seen_ = 0;                // samples since reset, saturating at 2 (for the difference)
   double e1_ = 0.0, e2_ = 0.0;  // e(k-1), e(k-2)
-  std::array<double, NoiseSigmaParams::kMaxWindow> abs_r_{};
-  std::array<double, NoiseSigmaParams::kMaxWindow> sorted_{};  // abs_r_'s held values, ascending
+  FixedRing<double, NoiseSigmaParams::kMaxWindow> abs_r_;  // |r|, the newest count_ in the window
+  std::array<double, NoiseSigmaParams::kMaxWindow> sorted_{};  // those count_ values, ascending
 };
 
 }  // namespace stiction::control

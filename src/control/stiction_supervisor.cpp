@@ -33,7 +33,7 @@ void StictionSupervisor::reset(double e) noexcept {
   state_ = SupervisorState::kCompensating;
   calm_ = 0;
   high_ = 0;
-  head_ = 0;
+  abs_e_.clear();
 }
 
 void StictionSupervisor::retune(const SupervisorParams& params) noexcept {
@@ -43,17 +43,15 @@ void StictionSupervisor::retune(const SupervisorParams& params) noexcept {
   if (np != np_) {
     np_ = np;
     calm_ = 0;
-    head_ = 0;
+    abs_e_.clear();
   }
 }
 
 double StictionSupervisor::window_max() const noexcept {
-  // The last np_ entries end just before head_; calm_ >= np_ guarantees they were written.
+  // calm_ >= np_ guarantees the ring holds np_ values since the last clear().
   double m = 0.0;
-  for (int i = 1; i <= np_; ++i) {
-    const int slot = (head_ - i + SupervisorParams::kMaxWindow) % SupervisorParams::kMaxWindow;
-    m = std::max(m, abs_e_[static_cast<std::size_t>(slot)]);
-  }
+  for (std::size_t age = 0; age < static_cast<std::size_t>(np_); ++age)
+    m = std::max(m, abs_e_.newest(age));
   return m;
 }
 
@@ -66,8 +64,7 @@ SupervisorOutput StictionSupervisor::step(double e) noexcept {
   ef_last_ = ef;
 
   if (state_ == SupervisorState::kCompensating) {
-    abs_e_[static_cast<std::size_t>(head_)] = std::fabs(e);
-    head_ = (head_ + 1) % SupervisorParams::kMaxWindow;
+    abs_e_.push(std::fabs(e));
     calm_ = std::fabs(d_) < p_.delta1 ? calm_ + 1 : 0;
     if (calm_ >= np_) {
       delta2_ = std::max(p_.delta2_margin * window_max(), p_.delta2_min);

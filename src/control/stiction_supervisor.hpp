@@ -1,10 +1,10 @@
 // The supervisor of the proposed method (the paper's Figures 5 and 6).
 #pragma once
 
-#include "common/param_issue.hpp"
-
-#include <array>
 #include <cstdint>
+
+#include "common/fixed_ring.hpp"
+#include "common/param_issue.hpp"
 
 #include "control/butterworth_lowpass.hpp"
 
@@ -88,8 +88,7 @@ class StictionSupervisor {
   double delta2_ = 0.0;
   int calm_ = 0;  // consecutive COMPENSATING scans with |d| < delta1
   int high_ = 0;  // consecutive HOLD scans with |e| >= delta2
-  int head_ = 0;  // next slot of the |e| ring
-  std::array<double, SupervisorParams::kMaxWindow> abs_e_{};
+  FixedRing<double, SupervisorParams::kMaxWindow> abs_e_;  // |e| of the COMPENSATING scans
 };
 
 }  // namespace stiction::control
