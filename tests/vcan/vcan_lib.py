@@ -42,10 +42,9 @@ def config_for(path, workdir):
         state = os.path.join(workdir, "state")
         os.makedirs(state, exist_ok=True)
         line = f"state_dir = {state}\n"
-        if re.search(r"^\[daemon\][ \t]*\n", text, flags=re.M):
-            text = re.sub(r"^\[daemon\][ \t]*\n", lambda m: m.group(0) + line, text, count=1,
-                          flags=re.M)
-        else:
+        text, found = re.subn(r"^\[daemon\][ \t]*\n", lambda m: m.group(0) + line, text,
+                              count=1, flags=re.M)
+        if not found:
             text = "[daemon]\n" + line + text
     out = os.path.join(workdir, os.path.basename(path))
     with open(out, "w") as f:
