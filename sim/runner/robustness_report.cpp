@@ -49,15 +49,20 @@ std::string cell(const std::string& s) {
 
 std::string axis_header(const config::Experiment& study) {
   std::string h;
-  for (const config::GridAxis& a : study.grid) h += "," + cell(a.name);
+  for (const config::GridAxis& a : study.grid) {
+    h += ',';  // appended, not "," + std::string (a false GCC 12 -Wrestrict at -O3)
+    h += cell(a.name);
+  }
   return h;
 }
 
 std::string axis_cells(const config::Experiment& study, std::size_t point) {
   std::string s;
   for (const std::string& l :
-       config::grid_labels(study.grid, config::grid_point(study.grid, point)))
-    s += "," + cell(l);
+       config::grid_labels(study.grid, config::grid_point(study.grid, point))) {
+    s += ',';
+    s += cell(l);
+  }
   return s;
 }
 

@@ -9,7 +9,11 @@ namespace stiction::config {
 std::string parse_value(Type type, const Range& range, const std::vector<std::string>& choices,
                         std::string_view unit, const std::string& text, Value& out) {
   out.text = text;
-  const std::string units = unit.empty() ? "" : " " + std::string(unit);
+  std::string units;  // appended, not " " + std::string: see print_section
+  if (!unit.empty()) {
+    units = ' ';
+    units += unit;
+  }
   switch (type) {
     case Type::kReal: {
       double v = 0;

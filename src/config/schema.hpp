@@ -148,10 +148,21 @@ void print_section(const Block<T>& block, const std::string& section, const T& c
     if (skip && skip(k.name)) continue;
     std::string line = std::string(k.name) + " = " + k.get(current);
     if (line.size() < 32) line.resize(32, ' ');
-    const std::string comment =
-        "; " + describe(k) + (k.unit.empty() ? "" : " " + std::string(k.unit)) +
-        (k.required ? ", required" : ", default " + (k.fallback.empty() ? "empty" : k.fallback)) +
-        (k.reload == Reload::kLive ? ", SIGHUP" : "");
+    // Appended piece by piece: GCC 12 at -O3 reports "literal" + std::string as
+    // a 2^63-byte overlapping memcpy (-Wrestrict, GCC bug 105329).
+    std::string comment = "; ";
+    comment += describe(k);
+    if (!k.unit.empty()) {
+      comment += ' ';
+      comment += k.unit;
+    }
+    if (k.required) {
+      comment += ", required";
+    } else {
+      comment += ", default ";
+      comment += k.fallback.empty() ? std::string_view("empty") : std::string_view(k.fallback);
+    }
+    if (k.reload == Reload::kLive) comment += ", SIGHUP";
     // What is printed must load again: a long text value takes its comment to
     // the line above rather than past kMaxLineLength.
     if (line.size() + 1 + comment.size() > static_cast<std::size_t>(kMaxLineLength))
@@ -170,7 +181,10 @@ void document_block(const Block<T>& block, std::string_view section_title, std::
 
 template <class T>
 const T& defaults_of() {
-  static const T d{};
+  // T() rather than T{}: GCC 12 at -O3 reports the unwinding of T{}'s
+  // member-wise initialisation as a use of an uninitialised string
+  // (-Wmaybe-uninitialized, a false positive); the value is the same.
+  static const T d = T();
   return d;
 }
 // `field` is a generic lambda returning a reference to the bound member, for

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,13 +84,13 @@ WearRun run_wear(std::uint64_t seed) {
 }
 
 std::string describe(const WearRun& r) {
-  std::string s = "NE107 changes:";
+  std::ostringstream s;  // not "literal" + std::string: a false GCC 12 -Wrestrict at -O3
+  s << "NE107 changes:";
   for (const Change& c : r.changes)
-    s += " " + std::to_string(static_cast<int>(c.t)) + ":" + to_string(c.status) + "/" +
-         to_string(c.reason);
-  s += "\nevents:";
-  for (const std::string& e : r.events) s += " [" + e + "]";
-  return s;
+    s << " " << static_cast<int>(c.t) << ":" << to_string(c.status) << "/" << to_string(c.reason);
+  s << "\nevents:";
+  for (const std::string& e : r.events) s << " [" << e << "]";
+  return s.str();
 }
 
 TEST(ValveWear, StatusAndRecommissioningFollowAGrowingS) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "common/numeric.hpp"
 #include "config/experiment.hpp"
@@ -30,8 +31,10 @@ TEST(PaperStudy, ValveSignatureGivesTheConfiguredSAndJ) {
     EXPECT_NEAR(r.s, c.s, 0.5) << "S " << c.s << " J " << c.j;
     EXPECT_NEAR(r.j, c.j, 0.5) << "S " << c.s << " J " << c.j;
     EXPECT_GE(r.reversals, 3);
-    RecordProperty("S" + std::to_string(c.s) + "_J" + std::to_string(c.j),
-                   std::to_string(r.s) + "/" + std::to_string(r.j));
+    std::ostringstream name, value;  // not "S" + std::string: a false GCC 12 -Wrestrict at -O3
+    name << "S" << std::to_string(c.s) << "_J" << std::to_string(c.j);
+    value << std::to_string(r.s) << "/" << std::to_string(r.j);
+    RecordProperty(name.str(), value.str());
   }
 }
 
