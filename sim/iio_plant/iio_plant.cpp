@@ -23,8 +23,12 @@ void IioPlant::open() {
 
 double IioPlant::fault_current(double t) const noexcept {
   if (std::isfinite(forced_ma_)) return forced_ma_;
+  const auto active = [t](const CurrentFault& f) {
+    return t >= f.start - 1e-9 && t < f.start + f.duration - 1e-9;
+  };
+  if (added_fault_ && active(*added_fault_)) return added_fault_->ma;
   for (const CurrentFault& f : p_.faults)
-    if (t >= f.start - 1e-9 && t < f.start + f.duration - 1e-9) return f.ma;
+    if (active(f)) return f.ma;
   return kNaN;
 }
 

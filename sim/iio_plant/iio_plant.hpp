@@ -62,6 +62,10 @@ class IioPlant {
   /// of the scheduled faults; for tests that inject faults by scan.
   void force_current(double ma) noexcept { forced_ma_ = ma; }
 
+  /// Add one fault window at run time, judged as the scheduled ones are (a
+  /// new one replaces the last); for a fault started by a signal.
+  void add_fault(const CurrentFault& fault) noexcept { added_fault_ = fault; }
+
   [[nodiscard]] const Plant& plant() const noexcept { return plant_; }
   [[nodiscard]] Plant& plant() noexcept { return plant_; }
   [[nodiscard]] const FakeIioTree& tree() const noexcept { return tree_; }
@@ -76,6 +80,7 @@ class IioPlant {
   hal::analog::SysfsAttribute in_, out_;
   double op_ma_ = 4.0;
   double forced_ma_ = kNaN;
+  std::optional<CurrentFault> added_fault_;
   std::uint64_t op_read_errors_ = 0;
 };
 

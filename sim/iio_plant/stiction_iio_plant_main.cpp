@@ -2,7 +2,6 @@
 // tree, in real time (or --speed N times faster), for closed-loop runs of
 // stictiond's `analog` backend through real files.
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <csignal>
 #include <ctime>
 #include <fstream>
@@ -157,19 +156,10 @@ int main(int argc, char** argv) {
     const std::int64_t start = mono_ns();
     std::int64_t steps = 0;
     bool faulted = false;
-    double signal_fault_end = kNaN;  // plant time the signalled fault ends
     const auto exchange = [&] {
-      // The signalled fault covers [start, start + FOR) of plant time, as a
-      // scheduled one does; each exchange's current is judged at its end time.
-      const double t_next = plant.plant().time() + period;
-      if (signal_fault && g_fault_requested) {
+      if (signal_fault && g_fault_requested) {  // from the next exchange's plant time
         g_fault_requested = 0;
-        plant.force_current(signal_fault->ma);
-        signal_fault_end = t_next + signal_fault->duration;
-      }
-      if (std::isfinite(signal_fault_end) && t_next >= signal_fault_end - 1e-9) {
-        plant.force_current(kNaN);
-        signal_fault_end = kNaN;
+        plant.add_fault({plant.plant().time() + period, signal_fault->duration, signal_fault->ma});
       }
       const sim::IioPlantSample s = plant.step();
       const std::int64_t now = mono_ns();

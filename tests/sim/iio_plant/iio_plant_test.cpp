@@ -94,6 +94,24 @@ TEST(IioPlant, FaultWindowsForceTheCurrent) {
   EXPECT_NE(rig.pv_ma(), 2.0);
 }
 
+TEST(IioPlant, AnAddedFaultIsAWindowLikeTheScheduledOnes) {
+  PlantRig rig;  // its scheduled faults: [1.0, 1.5) and [3.0, 3.2)
+  rig.set_op_ma(12.0);
+  for (int k = 0; k < 200; ++k) (void)rig.plant->step();  // t = 2.0 s
+  rig.plant->add_fault({rig.plant->plant().time() + 0.01, 0.3, 2.0});
+  int broken = 0;
+  for (int k = 0; k < 90; ++k) {  // to t = 2.9 s
+    const IioPlantSample s = rig.plant->step();
+    const bool in_break = s.t >= 2.01 - 1e-9 && s.t < 2.31 - 1e-9;
+    ASSERT_EQ(s.fault, in_break) << s.t;
+    if (in_break) {
+      ASSERT_EQ(rig.pv_ma(), 2.0);
+      ++broken;
+    }
+  }
+  EXPECT_EQ(broken, 30);  // 0.3 s of 0.01 s exchanges, from the first one after add_fault
+}
+
 TEST(IioPlant, TheTransmitterSaturatesAsNe43Allows) {
   PlantRig rig;
   rig.set_op_ma(4.0);
