@@ -16,8 +16,6 @@ class FixedRing {
   static_assert(N > 0, "a ring holds at least one value");
 
  public:
-  static constexpr std::size_t kCapacity = N;
-
   /// Forget every value (size() 0); the storage is kept.
   void clear() noexcept {
     head_ = 0;
@@ -37,7 +35,6 @@ class FixedRing {
 
   /// Values held: the pushes since clear(), at most N.
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
-  [[nodiscard]] bool full() const noexcept { return size_ == N; }
 
  private:
   std::array<T, N> data_{};

@@ -23,7 +23,6 @@ NoiseSigmaEstimator::NoiseSigmaEstimator(const NoiseSigmaParams& params, double 
     : ts_(ts), n_(static_cast<int>(whole_scans(params.window, ts))) {}
 
 void NoiseSigmaEstimator::reset() noexcept {
-  count_ = 0;
   abs_r_.clear();
   seen_ = 0;
 }
@@ -38,17 +37,15 @@ void NoiseSigmaEstimator::retune(const NoiseSigmaParams& params) noexcept {
 void NoiseSigmaEstimator::push(double e) noexcept {
   if (!std::isfinite(e)) return;
   if (seen_ == 2) {
-    const auto held = sorted_.begin() + count_;
-    if (count_ == n_) {  // the oldest residual leaves the sorted copy
+    const auto held = sorted_.begin() + count();
+    if (count() == n_) {  // the oldest residual leaves the sorted copy
       const double leaver = abs_r_.newest(static_cast<std::size_t>(n_ - 1));
       const auto old = std::lower_bound(sorted_.begin(), held, leaver);
       std::copy(old + 1, held, old);
-    } else {
-      ++count_;
     }
     const double r = std::fabs(e - 2.0 * e1_ + e2_);
     abs_r_.push(r);
-    const auto last = sorted_.begin() + (count_ - 1);  // the held ones, less the leaver
+    const auto last = sorted_.begin() + (count() - 1);  // the held ones, less the leaver
     const auto at = std::upper_bound(sorted_.begin(), last, r);
     std::copy_backward(at, last, last + 1);
     *at = r;
@@ -60,8 +57,8 @@ void NoiseSigmaEstimator::push(double e) noexcept {
 }
 
 double NoiseSigmaEstimator::sigma() const noexcept {
-  if (count_ == 0) return 0.0;
-  const auto n = static_cast<std::size_t>(count_);
+  const auto n = static_cast<std::size_t>(count());
+  if (n == 0) return 0.0;
   double median = sorted_[n / 2];
   if (n % 2 == 0) median = 0.5 * (median + sorted_[n / 2 - 1]);
   return kMadToSigma * median;

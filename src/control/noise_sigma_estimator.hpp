@@ -1,6 +1,7 @@
 // On-line robust estimate of the PV noise standard deviation (MAD of the second difference).
 #pragma once
 
+#include <algorithm>
 #include <array>
 
 #include "common/fixed_ring.hpp"
@@ -51,9 +52,9 @@ class NoiseSigmaEstimator {
   void push(double e) noexcept;
 
   /// True once the window holds N residuals.
-  [[nodiscard]] bool ready() const noexcept { return count_ >= n_; }
+  [[nodiscard]] bool ready() const noexcept { return count() >= n_; }
   /// Residuals held, 0..N.
-  [[nodiscard]] int count() const noexcept { return count_; }
+  [[nodiscard]] int count() const noexcept { return std::min(static_cast<int>(abs_r_.size()), n_); }
   /// The estimate over the residuals held, %; 0 with none.
   [[nodiscard]] double sigma() const noexcept;
 
@@ -63,11 +64,10 @@ class NoiseSigmaEstimator {
  private:
   double ts_;
   int n_;                       // window in residuals
-  int count_ = 0;               // residuals held, <= n_
   int seen_ = 0;                // samples since reset, saturating at 2 (for the difference)
   double e1_ = 0.0, e2_ = 0.0;  // e(k-1), e(k-2)
-  FixedRing<double, NoiseSigmaParams::kMaxWindow> abs_r_;  // |r|, the newest count_ in the window
-  std::array<double, NoiseSigmaParams::kMaxWindow> sorted_{};  // those count_ values, ascending
+  FixedRing<double, NoiseSigmaParams::kMaxWindow> abs_r_;  // |r|; the newest count() are the window
+  std::array<double, NoiseSigmaParams::kMaxWindow> sorted_{};  // those count() values, ascending
 };
 
 }  // namespace stiction::control
